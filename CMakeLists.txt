@@ -1,0 +1,29 @@
+cmake_minimum_required(VERSION 3.22)
+project(hosm VERSION 0.1.0 LANGUAGES C CXX)
+
+# Lyapunov-based homogeneous control of perturbed integrator chains.
+# controller/  — the pure-math library (installable CMake package hosm::controller)
+# app/         — the `hosm` program: simulation, MuJoCo plants, rendering, reports
+# tests/       — GoogleTest suites (unit, regression) and Google Benchmark
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(HOSM_BUILD_APP "Build the hosm program (needs MuJoCo, OSMesa, libav, yaml-cpp)" ON)
+option(HOSM_BUILD_TESTS "Build the test suites and benchmarks" ON)
+
+add_subdirectory(controller)
+
+if(HOSM_BUILD_APP)
+  add_subdirectory(app)
+endif()
+
+if(HOSM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,303 @@
+// hosm analyze / hosm tune: the Lyapunov analysis of a law (decay constant, level-set check,
+// levels A and E, settling-time bounds) and the gain search.
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+#include "hosm/analysis.hpp"
+#include "hosm/baselines.hpp"
+#include "hosm/hong.hpp"
+#include "report/atomic_file.hpp"
+
+namespace hosm::app {
+namespace {
+
+using nlohmann::json;
+
+json vec_json(const std::vector<double>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? json(x) : json(nullptr));
+  return a;
+}
+json num(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+struct Nested {
+  std::unique_ptr<HongLaw> hong;
+  std::unique_ptr<HongModifiedLaw> hm;
+  [[nodiscard]] const Law& law() const { return hong ? static_cast<const Law&>(*hong) : *hm; }
+  [[nodiscard]] const Lyapunov& V() const { return hong ? static_cast<const Lyapunov&>(*hong) : *hm; }
+  [[nodiscard]] const Weights& weights() const { return hong ? hong->weights() : hm->weights(); }
+  [[nodiscard]] const NestedChain& chain() const { return hong ? hong->chain() : hm->chain(); }
+  [[nodiscard]] double alpha() const { return hong ? hong->decay_exponent() : hm->decay_exponent(); }
+  [[nodiscard]] HomogeneousPair pair() const { return {law(), V(), weights(), alpha()}; }
+};
+
+Nested make(const std::string& kind, int r, double kappa, const std::vector<double>& l, double c) {
+  Nested n;
+  try {
+    if (kind == "hong") n.hong = std::make_unique<HongLaw>(r, kappa, l);
+    else n.hm = std::make_unique<HongModifiedLaw>(r, kappa, l, c);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--") + e.what());
+  }
+  return n;
+}
+
+// The analysis of one homogeneous law: smoothness, decay on {V = 1}, Theorem 4 with the bounds.
+json analyse_nested(const Nested& n, const std::string& name, const LawSpec& spec, const LevelSetOptions& lo) {
+  json j;
+  j["law"] = name;
+  j["description"] = n.law().describe();
+  j["kappa"] = n.weights().kappa();
+  j["alpha"] = n.alpha();
+  j["degree_V"] = n.V().degree();
+  j["degree_u"] = n.weights().control_degree();
+  const auto smooth = smoothness_failure(n.chain());
+  j["C1"] = !smooth.has_value();
+  if (smooth) j["C1_failure"] = *smooth;
+  const DecayReport d = check_decay(n.pair(), lo);
+  j["decreasing"] = d.decreasing;
+  j["C"] = num(d.C);
+  j["worst_vdot_on_unit_level"] = num(d.worst_vdot);
+  j["worst_point"] = vec_json(d.worst_point);
+  j["geometric_condition"] = d.geometric_condition;
+  if (!d.geometric_condition) j["geometric_violation"] = vec_json(d.geometric_violation);
+  j["evaluations"] = d.evaluations;
+  // Theorem 1 needs C > 0 and a C¹ V; say which assumption fails instead of printing a bound.
+  std::string why;
+  if (!d.decreasing) why = "V does not decrease on the unit level set (C <= 0) at the worst point";
+  else if (smooth) why = "V is not continuously differentiable: " + *smooth;
+  j["certified"] = why.empty();
+  if (!why.empty()) j["not_certified_because"] = why;
+  if (spec.robust) {
+    const RobustLaw robust(std::shared_ptr<const Law>(&n.law(), [](const Law*) {}), spec.bounds, spec.P, spec.Q);
+    const RobustReport rr = check_robust(n.pair(), robust, lo);
+    j["robust"] = {{"ok", rr.ok}, {"worst_excess_over_pure", num(rr.worst_excess)},
+                   {"worst_vdot_over_V_alpha", num(rr.worst_ratio)}, {"worst_point", vec_json(rr.worst_point)},
+                   {"evaluations", rr.evaluations}};
+  }
+  return j;
+}
+
+void print_table(const json& j, std::ostream& os) {
+  os << std::left;
+  auto row = [&](const std::string& k, const std::string& v) { os << "  " << std::setw(28) << k << v << "\n"; };
+  auto fmt = [](const json& x) { return x.is_null() ? std::string("n/a") : x.dump(); };
+  for (const auto& part : j["laws"]) {
+    os << part["description"].get<std::string>() << "\n";
+    row("alpha (V' <= -C V^alpha)", fmt(part["alpha"]));
+    row("C on {V = 1}", fmt(part["C"]));
+    row("V decreasing on {V = 1}", part["decreasing"].get<bool>() ? "yes" : "NO, worst at " + part["worst_point"].dump());
+    row("V continuously diff.", part["C1"].get<bool>() ? "yes" : "NO: " + part["C1_failure"].get<std::string>());
+    row("dV/dz_r * omega <= 0", part["geometric_condition"].get<bool>() ? "yes" : "NO");
+    if (part.contains("robust")) row("perturbed chain (Thm 4)", part["robust"]["ok"].get<bool>() ? "V' <= V'_pure everywhere examined" : "FAILS");
+    row("certified", part["certified"].get<bool>() ? "yes" : "no: " + part["not_certified_because"].get<std::string>());
+  }
+  for (const auto& [k, v] : j["bounds"].items()) row(k, fmt(v));
+}
+
+struct AnalyzeOptions {
+  LawOptions law;
+  std::vector<double> state;
+  int samples = 20000;
+  std::string out;
+  bool quiet = false;
+};
+
+}  // namespace
+
+void add_analyze_command(CLI::App& app) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  auto* cmd = app.add_subcommand("analyze", "Lyapunov analysis: C, the level-set check, A, E and the settling-time "
+                                            "bounds (JSON on stdout, a table on stderr)");
+  add_law_options(*cmd, o->law);
+  cmd->add_option("--state", o->state, "z0 for the settling-time bound (default: (1, 0, ..., 0))")->delimiter(',');
+  cmd->add_option("--samples", o->samples, "points examined on each level set")->check(CLI::Range(100, 10000000))->capture_default_str();
+  cmd->add_option("--out", o->out, "also write the JSON report to this file");
+  cmd->add_flag("--quiet", o->quiet, "no table on stderr");
+  cmd->callback([o] {
+    const LawSpec spec = to_spec(o->law);
+    const int r = spec.r;
+    std::vector<double> z0 = o->state;
+    if (z0.empty()) {
+      z0.assign(static_cast<std::size_t>(r), 0.0);
+      z0[0] = 1.0;
+    }
+    if (static_cast<int>(z0.size()) != r) throw UsageError("--state: expected " + std::to_string(r) + " values");
+    for (double x : z0)
+      if (!std::isfinite(x)) throw UsageError("--state: entries must be finite numbers");
+    LevelSetOptions lo;
+    lo.samples = o->samples;
+    json rep;
+    rep["r"] = r;
+    rep["law"] = spec.type;
+    rep["z0"] = vec_json(z0);
+    if (spec.robust) rep["plant_bounds"] = {{"gamma_m", spec.bounds.gamma_m}, {"gamma_M", spec.bounds.gamma_M}, {"phibar", spec.bounds.phibar}};
+    rep["laws"] = json::array();
+    json bounds = json::object();
+    const State zs(z0.data(), z0.size());
+    if (spec.type == "hong" || spec.type == "hm") {
+      const Nested n = make(spec.type, r, spec.kappa, spec.gains, spec.c);
+      json part = analyse_nested(n, spec.type, spec, lo);
+      const double C = part["C"].is_null() ? NAN : part["C"].get<double>();
+      const double a = n.alpha(), V0 = n.V().value(zs);
+      bounds["V(z0)"] = V0;
+      if (!part["certified"].get<bool>()) {
+        bounds["settling_time_bound"] = nullptr;
+        bounds["settling_time_bound_note"] = part["not_certified_because"];
+      } else if (a < 1.0) {
+        bounds["settling_time_bound"] = num(finite_time_bound(V0, C, a));  // Theorem 1
+      } else if (a == 1.0) {
+        bounds["settling_time_bound"] = nullptr;
+        bounds["settling_time_bound_note"] = "kappa = 0: exponential, V(t) <= V(z0) exp(-C t)";
+      } else {
+        bounds["settling_time_bound"] = nullptr;
+        bounds["time_to_V_le_1_from_anywhere"] = num(fixed_time_reach_bound(1.0, C, a));
+        bounds["settling_time_bound_note"] = "kappa > 0: asymptotic only; {V <= eps} is reached in fixed time";
+      }
+      if (spec.type == "hm" || spec.kappa < 0.0) {
+        if (spec.kappa > -1.0 / r && spec.kappa < 0.0)
+          bounds["level_A"] = num(level_A(n.pair(), spec.gains.back(), lo));
+      }
+      rep["laws"].push_back(part);
+    } else if (spec.type == "bounded") {
+      const Nested outer = make(spec.inner, r, -1.0 / r, spec.gains, spec.c);
+      const Nested inner = make(spec.inner, r, spec.kappa, spec.gains, spec.c);
+      rep["laws"].push_back(analyse_nested(outer, "outer", spec, lo));
+      rep["laws"].push_back(analyse_nested(inner, "inner", spec, lo));
+      const double A = level_A(inner.pair(), spec.gains.back(), lo);
+      bounds["level_A"] = num(A);
+      bounds["max_abs_omega_inner_on_V_le_A"] = spec.gains.back();
+      bounds["u_limit_at_origin"] = spec.bounds.phibar / spec.bounds.gamma_m;
+      bounds["u_bound_everywhere"] = (spec.gains.back() + spec.bounds.phibar) / spec.bounds.gamma_m;
+    } else if (spec.type == "fixed-time") {
+      const Nested far = make("hong", r, spec.kappa_far, spec.gains, spec.c);
+      const Nested near = make(spec.inner, r, spec.kappa, spec.gains, spec.c);
+      json pf = analyse_nested(far, "far", spec, lo), pn = analyse_nested(near, "near", spec, lo);
+      const double B = spec.level.value_or(1.0);
+      const LevelE E = level_E(far.pair(), near.pair(), B, lo);
+      bounds["level_B"] = B;
+      bounds["E_paper_boundary_min"] = num(E.boundary);
+      bounds["E_exterior_min"] = num(E.exterior);
+      const double C1 = pf["C"].is_null() ? NAN : pf["C"].get<double>();
+      const double C2 = pn["C"].is_null() ? NAN : pn["C"].get<double>();
+      const FixedTimeBound ft = fixed_time_bound(E.exterior, C1, far.weights().kappa(), B, C2, near.alpha());
+      const bool ok = pf["decreasing"].get<bool>() && pn["certified"].get<bool>() && E.exterior > 0.0;
+      bounds["T_u"] = num(ft.T_u);
+      bounds["T_f"] = num(ft.T_f);
+      bounds["fixed_time_bound"] = ok ? num(ft.total()) : json(nullptr);
+      if (!ok) bounds["fixed_time_bound_note"] = "an assumption fails: see the laws' reports";
+      else if (!pf["C1"].get<bool>())
+        bounds["fixed_time_bound_note"] = "the far law's V is not C1 (kappa > 0); the bound treats V' <= -C V^alpha "
+                                          "as holding almost everywhere";
+      rep["laws"].push_back(pf);
+      rep["laws"].push_back(pn);
+    } else if (spec.type == "linear" || spec.type == "pd") {
+      const LinearFeedback lin(spec.gains);
+      json part;
+      part["law"] = spec.type;
+      part["description"] = lin.describe();
+      part["hurwitz"] = lin.hurwitz();
+      if (lin.hurwitz()) {
+        const QuadraticLyapunov V(lin);
+        Weights w(r, 0.0);
+        const DecayReport d = check_decay({lin, V, w, 1.0}, lo);
+        part["alpha"] = 1.0;
+        part["C"] = num(d.C);
+        part["decreasing"] = d.decreasing;
+        part["worst_point"] = vec_json(d.worst_point);
+        part["C1"] = true;
+        part["geometric_condition"] = d.geometric_condition;
+        part["certified"] = d.decreasing;
+        if (!d.decreasing) part["not_certified_because"] = "V does not decrease";
+        bounds["note"] = "linear feedback converges exponentially, never in finite time";
+      } else {
+        part["certified"] = false;
+        part["not_certified_because"] = "the closed loop is not Hurwitz";
+      }
+      rep["laws"].push_back(part);
+    } else {
+      throw UsageError("--law: levant has no Lyapunov function in this library; nothing to analyse");
+    }
+    rep["bounds"] = bounds;
+    const std::string text = rep.dump(2) + "\n";
+    if (!o->out.empty()) write_atomically(o->out, [&](std::ostream& os) { os << text; });
+    std::cout << text;
+    if (!o->quiet) print_table(rep, std::cerr);
+  });
+}
+
+void add_tune_command(CLI::App& app) {
+  struct TuneCli {
+    std::string kind = "hong";
+    int r = 3;
+    std::vector<std::string> kappas;
+    double c = 1.0, margin = 1.5, l1 = 1.0;
+    int samples = 4000;
+    std::string out;
+  };
+  auto o = std::make_shared<TuneCli>();
+  auto* cmd = app.add_subcommand("tune", "Search gains l_1..l_r that make V decrease on its unit level set for every "
+                                         "kappa given (the induction of Theorem 3), with a margin");
+  cmd->add_option("--law", o->kind, "hong or hm")->check(CLI::IsMember({"hong", "hm"}))->capture_default_str();
+  cmd->add_option("--r", o->r, "order")->required()->check(CLI::Range(1, kMaxOrder));
+  cmd->add_option("--kappa", o->kappas, "one or more kappa (comma separated, fractions allowed); the gains must "
+                                        "pass for all")->required()->delimiter(',');
+  cmd->add_option("--c", o->c, "c of the modified law")->capture_default_str();
+  cmd->add_option("--margin", o->margin, "l_i = margin x the least passing l_i")->check(CLI::Range(1.0, 1e6))->capture_default_str();
+  cmd->add_option("--l1", o->l1, "l_1 (any positive value passes step 1)")->check(CLI::PositiveNumber)->capture_default_str();
+  cmd->add_option("--samples", o->samples, "points per level-set check")->check(CLI::Range(100, 1000000))->capture_default_str();
+  cmd->add_option("--out", o->out, "write the gains as a YAML law snippet usable in a scenario");
+  cmd->callback([o] {
+    TuneOptions t;
+    t.kind = o->kind == "hong" ? NestedKind::hong : NestedKind::modified;
+    for (const auto& k : o->kappas) t.kappas.push_back(parse_number_or_fraction(k, "--kappa"));
+    t.c = o->c;
+    t.margin = o->margin;
+    t.l1 = o->l1;
+    t.level.samples = o->samples;
+    for (double k : t.kappas) (void)make(o->kind, o->r, k, std::vector<double>(static_cast<std::size_t>(o->r), 1.0), o->c);
+    const TuneResult res = tune_gains(o->r, t);
+    json rep;
+    rep["ok"] = res.ok;
+    rep["message"] = res.message;
+    rep["gains"] = vec_json(res.gains);
+    rep["least_passing"] = vec_json(res.minimal);
+    rep["margin"] = o->margin;
+    rep["per_kappa"] = json::array();
+    if (res.ok) {
+      LevelSetOptions lo;
+      for (double k : t.kappas) {
+        const Nested n = make(o->kind, o->r, k, res.gains, o->c);
+        const DecayReport d = check_decay(n.pair(), lo);
+        json e{{"kappa", k}, {"C", num(d.C)}, {"decreasing", d.decreasing}, {"alpha", n.alpha()}};
+        const auto smooth = smoothness_failure(n.chain());
+        e["C1"] = !smooth.has_value();
+        std::vector<double> z0(static_cast<std::size_t>(o->r), 0.0);
+        z0[0] = 1.0;
+        if (d.decreasing && !smooth && n.alpha() < 1.0)
+          e["settling_time_bound_from_e1"] = num(finite_time_bound(n.V().value(State(z0.data(), z0.size())), d.C, n.alpha()));
+        rep["per_kappa"].push_back(e);
+      }
+      if (!o->out.empty()) {
+        write_atomically(o->out, [&](std::ostream& os) {
+          os << "# gains from `hosm tune --law " << o->kind << " --r " << o->r << "` (margin " << o->margin << ")\n";
+          os << "type: " << o->kind << "\ngains: [";
+          for (std::size_t i = 0; i < res.gains.size(); ++i) os << (i ? ", " : "") << json_number(res.gains[i]);
+          os << "]\n";
+          if (o->kind == "hm") os << "c: " << o->c << "\n";
+        });
+      }
+    }
+    std::cout << rep.dump(2) << "\n";
+    if (!res.ok) throw std::runtime_error("tune: " + res.message);
+  });
+}
+
+}  // namespace hosm::app

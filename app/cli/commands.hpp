@@ -1,0 +1,11 @@
+#pragma once
+// Each subcommand of `hosm` registers itself on the CLI11 app through one of these.
+#include <CLI/CLI.hpp>
+
+namespace hosm::app {
+
+void add_eval_command(CLI::App& app);     // cli/eval.cpp
+void add_analyze_command(CLI::App& app);  // cli/analyze.cpp
+void add_tune_command(CLI::App& app);     // cli/analyze.cpp
+
+}  // namespace hosm::app

@@ -1,0 +1,39 @@
+// hosm — Lyapunov-based homogeneous control of perturbed integrator chains.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "cli/common.hpp"
+#include "scenario/yaml_util.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"hosm: homogeneous (higher-order sliding-mode) control of perturbed integrator chains,\n"
+               "after Laghrouche, Harmouche & Chitour. Run `hosm <command> --help` for a command's options."};
+  app.require_subcommand(1);
+  hosm::app::add_eval_command(app);
+  hosm::app::add_analyze_command(app);
+  hosm::app::add_tune_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "hosm: error: " << e.what() << "\n";
+    return 2;
+  } catch (const hosm::app::UsageError& e) {
+    std::cerr << "hosm: error: " << e.what() << "\n";
+    return 2;
+  } catch (const hosm::app::InputError& e) {
+    std::cerr << "hosm: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "hosm: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

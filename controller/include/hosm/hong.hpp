@@ -1,0 +1,106 @@
+#pragma once
+// Hong's homogeneous law ω^H_κ (Theorem 2) and its Lyapunov function V^H = Σ W_i (the remark
+// after Theorem 2), and the modified law ω^HM_κ (Theorem 3) with V̄ = Σ W_i^{(c+1)/(c+p_i)}.
+//
+// Both laws are instances of one nested construction, evaluated stage by stage:
+//   v_0 = 0,  w_i = ⌊z_i⌉^{m_i} − ⌊v_{i−1}⌉^{m_i},  v_i = −l_i ⌊w_i⌉^{q_i},  u = v_r,
+//   W_i = ∫_{v_{i−1}}^{z_i} (⌊s⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}) ds,   V = Σ W_i^{δ_i},
+// with, for Hong,  m_i = β_{i−1}, q_i = (p_i+κ)/(p_i β_{i−1}), δ_i = 1, and for the modified
+// law  m_i = c/p_i, q_i = (p_i+κ)/c, δ_i = (c+1)/(c+p_i).
+#include <array>
+#include <span>
+#include <string>
+
+#include "hosm/homogeneity.hpp"
+#include "hosm/law.hpp"
+
+namespace hosm {
+
+/// The exponents and gains of one nested law, shared by Hong's and the modified law.
+struct NestedChain {
+  int r = 0;
+  Weights weights{1, 0.0};
+  std::array<double, kMaxOrder + 1> l{};      // l_1..l_r (index 1-based)
+  std::array<double, kMaxOrder + 1> m{};      // inner power of stage i
+  std::array<double, kMaxOrder + 1> q{};      // outer power of stage i
+  std::array<double, kMaxOrder + 1> delta{};  // power of W_i in V
+  double degree_u = 0.0;                      // homogeneity degree of u (= p_{r+1})
+  double degree_v = 0.0;                      // homogeneity degree of V
+  // Fast-path data (precomputed at construction, see nested.cpp).
+  std::array<double, kMaxOrder + 1> log_l{};
+  std::array<double, kMaxOrder + 1> inv_p{};
+  bool linear = false;  // κ = 0: every power is 1 and the law is exactly linear
+  int safe_log2 = 0;  // |log2 of the homogeneous size| below which no intermediate overflows
+
+  /// u = v_r (fast, no allocation, finite for every finite z).
+  [[nodiscard]] double control(State z) const noexcept;
+  /// V(z) (finite for every finite z).
+  [[nodiscard]] double lyapunov(State z) const noexcept;
+  /// ∇V(z) by a reverse pass through the stages (exact derivatives; ±inf where V is not C¹).
+  void gradient(State z, std::span<double> grad) const noexcept;
+  /// w_i, v_i for i = 1..r, computed straightforwardly (used by tests and the analysis).
+  void stages(State z, std::span<double> w, std::span<double> v) const noexcept;
+
+  void finalize();  // fills the fast-path data; called by the law constructors
+
+ private:
+  [[nodiscard]] double control_direct(const double* z) const noexcept;
+  [[nodiscard]] double lyapunov_direct(const double* z) const noexcept;
+  [[nodiscard]] int size_log2(State z, bool& all_zero) const noexcept;
+};
+
+/// Hong's law ω^H_κ, κ ∈ [−1/r, 1/r] (Theorem 2), with β_0 = p_2, (β_i + 1) p_{i+1} = β_0 + 1.
+class HongLaw final : public Law, public Lyapunov {
+ public:
+  /// Throws std::invalid_argument (naming the parameter) if r ∉ [1, kMaxOrder],
+  /// κ ∉ [−1/r, 1/r], gains.size() != r or a gain is not positive and finite.
+  HongLaw(int r, double kappa, std::span<const double> gains);
+
+  [[nodiscard]] int order() const noexcept override { return chain_.r; }
+  [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
+  [[nodiscard]] std::string describe() const override;
+  [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
+  void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
+  /// deg V^H = 2 + κ; V̇ ≤ −C V^{(2+2κ)/(2+κ)} (Theorem 2).
+  [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }
+
+  [[nodiscard]] double kappa() const noexcept { return chain_.weights.kappa(); }
+  [[nodiscard]] const Weights& weights() const noexcept { return chain_.weights; }
+  [[nodiscard]] double beta(int i) const noexcept { return chain_.m[static_cast<std::size_t>(i + 1)]; }
+  [[nodiscard]] double gain(int i) const noexcept { return chain_.l[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] const NestedChain& chain() const noexcept { return chain_; }
+  /// Exponent α of the decay V̇ ≤ −C V^α: (2 + 2κ)/(2 + κ).
+  [[nodiscard]] double decay_exponent() const noexcept;
+
+ private:
+  NestedChain chain_;
+};
+
+/// The modified law ω^HM_κ, κ ∈ [−1/r, 0], c ≥ max p_i (Theorem 3).
+class HongModifiedLaw final : public Law, public Lyapunov {
+ public:
+  /// Throws std::invalid_argument if κ ∉ [−1/r, 0], c < max p_i (= 1), or the gains are wrong.
+  HongModifiedLaw(int r, double kappa, std::span<const double> gains, double c);
+
+  [[nodiscard]] int order() const noexcept override { return chain_.r; }
+  [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
+  [[nodiscard]] std::string describe() const override;
+  [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
+  void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
+  /// deg V̄ = c + 1; V̇ ≤ −C V̄^{(c+1+κ)/(c+1)} (Theorem 3).
+  [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }
+
+  [[nodiscard]] double kappa() const noexcept { return chain_.weights.kappa(); }
+  [[nodiscard]] double c() const noexcept { return c_; }
+  [[nodiscard]] const Weights& weights() const noexcept { return chain_.weights; }
+  [[nodiscard]] double gain(int i) const noexcept { return chain_.l[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] const NestedChain& chain() const noexcept { return chain_; }
+  /// Exponent α of the decay V̇ ≤ −C V^α: (c + 1 + κ)/(c + 1).
+  [[nodiscard]] double decay_exponent() const noexcept;
+
+ private:
+  NestedChain chain_;
+  double c_;
+};
+
+}  // namespace hosm

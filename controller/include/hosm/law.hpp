@@ -1,0 +1,47 @@
+#pragma once
+// The small interface every control law of the library implements, so that a simulator,
+// a MuJoCo callback or an analysis can drive any of them without knowing which one runs.
+//
+// A law maps the chain state z = (z_1, ..., z_r) = (s, ṡ, ..., s^(r-1)) to a control value.
+// Laws are immutable after construction and memoryless (the paper's switched laws switch
+// on a Lyapunov level of the current state, not on history), so one object can be shared
+// by many threads. control() never allocates and returns a finite number for every finite z.
+#include <span>
+#include <string>
+
+namespace hosm {
+
+/// Largest chain order the library supports (fixed-size storage, no heap on the hot path).
+inline constexpr int kMaxOrder = 16;
+
+using State = std::span<const double>;
+
+class Law {
+ public:
+  virtual ~Law() = default;
+  /// Order r of the chain this law stabilises (z has r entries).
+  [[nodiscard]] virtual int order() const noexcept = 0;
+  /// The control value for state z (z.size() == order()). Finite for every finite z.
+  [[nodiscard]] virtual double control(State z) const noexcept = 0;
+  /// A short human-readable description ("hong kappa=-0.25 l=(1,3,10)").
+  [[nodiscard]] virtual std::string describe() const = 0;
+  /// For switched laws: which branch is active at z (0 = the far/outer law, 1 = the near/inner
+  /// law). Plain laws always return 0.
+  [[nodiscard]] virtual int active_branch(State /*z*/) const noexcept { return 0; }
+};
+
+/// A Lyapunov function attached to a law (the paper's V^H, V̄, or a quadratic for linear
+/// feedback). value() is finite for every finite z; gradient() may return ±inf/NaN on the
+/// measure-zero sets where the function is not differentiable (the analysis reports those).
+class Lyapunov {
+ public:
+  virtual ~Lyapunov() = default;
+  [[nodiscard]] virtual int order() const noexcept = 0;
+  [[nodiscard]] virtual double value(State z) const noexcept = 0;
+  /// ∇V(z) into grad (grad.size() == order()).
+  virtual void gradient(State z, std::span<double> grad) const noexcept = 0;
+  /// Homogeneity degree of V with respect to the law's dilation (0 if not homogeneous).
+  [[nodiscard]] virtual double degree() const noexcept = 0;
+};
+
+}  // namespace hosm

@@ -1,0 +1,60 @@
+#include "hosm/rescale.hpp"
+
+#include <cfloat>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace hosm {
+
+TimeRescaledLaw::TimeRescaledLaw(std::shared_ptr<const Law> base, double tau) : base_(std::move(base)), tau_(tau) {
+  if (!base_) throw std::invalid_argument("rescale: no base law");
+  if (!std::isfinite(tau) || !(tau > 0.0)) throw std::invalid_argument("tau: must be positive and finite");
+  for (int i = 1; i <= base_->order(); ++i) inv_pow_[static_cast<std::size_t>(i)] = std::pow(tau, 1 - i);
+  tau_r_ = std::pow(tau, base_->order());
+}
+
+void TimeRescaledLaw::rescale_state(State z, std::span<double> out) const noexcept {
+  for (int i = 1; i <= base_->order(); ++i)  // z̄_i = τ^{1−i} z_i
+    out[static_cast<std::size_t>(i - 1)] = z[static_cast<std::size_t>(i - 1)] * inv_pow_[static_cast<std::size_t>(i)];
+}
+
+double TimeRescaledLaw::control(State z) const noexcept {
+  std::array<double, kMaxOrder> y{};
+  rescale_state(z, std::span<double>(y.data(), z.size()));
+  const double u = tau_r_ * base_->control(State(y.data(), z.size()));  // ω̄ = τ^r ω(z̄)
+  return std::isfinite(u) ? u : std::copysign(DBL_MAX, u);
+}
+
+int TimeRescaledLaw::active_branch(State z) const noexcept {
+  std::array<double, kMaxOrder> y{};
+  rescale_state(z, std::span<double>(y.data(), z.size()));
+  return base_->active_branch(State(y.data(), z.size()));
+}
+
+std::string TimeRescaledLaw::describe() const {
+  std::ostringstream s;
+  s << "rescaled(tau=" << tau_ << ") " << base_->describe();
+  return s.str();
+}
+
+TimeRescaledLyapunov::TimeRescaledLyapunov(std::shared_ptr<const Lyapunov> base, double tau)
+    : base_(std::move(base)), tau_(tau) {
+  if (!base_) throw std::invalid_argument("rescale: no base Lyapunov function");
+  if (!std::isfinite(tau) || !(tau > 0.0)) throw std::invalid_argument("tau: must be positive and finite");
+}
+
+double TimeRescaledLyapunov::value(State z) const noexcept {
+  std::array<double, kMaxOrder> y{};
+  for (std::size_t i = 0; i < z.size(); ++i) y[i] = z[i] * std::pow(tau_, -static_cast<double>(i));
+  return base_->value(State(y.data(), z.size()));
+}
+
+void TimeRescaledLyapunov::gradient(State z, std::span<double> grad) const noexcept {
+  std::array<double, kMaxOrder> y{};
+  for (std::size_t i = 0; i < z.size(); ++i) y[i] = z[i] * std::pow(tau_, -static_cast<double>(i));
+  base_->gradient(State(y.data(), z.size()), grad);
+  for (std::size_t i = 0; i < z.size(); ++i) grad[i] *= std::pow(tau_, -static_cast<double>(i));
+}
+
+}  // namespace hosm

@@ -1,0 +1,32 @@
+#include "hosm/switched.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace hosm {
+
+SwitchedLaw::SwitchedLaw(std::shared_ptr<const Law> outer, std::shared_ptr<const Law> inner,
+                         std::shared_ptr<const Lyapunov> switching, double level, std::string label)
+    : outer_(std::move(outer)), inner_(std::move(inner)), switching_(std::move(switching)), level_(level),
+      label_(std::move(label)) {
+  if (!outer_ || !inner_ || !switching_) throw std::invalid_argument("switched: missing law or Lyapunov function");
+  if (outer_->order() != inner_->order() || switching_->order() != outer_->order())
+    throw std::invalid_argument("switched: the two laws and the switching function must have the same order");
+  if (!std::isfinite(level) || !(level > 0.0)) throw std::invalid_argument("level: must be positive and finite");
+}
+
+int SwitchedLaw::active_branch(State z) const noexcept { return switching_->value(z) <= level_ ? 1 : 0; }
+
+double SwitchedLaw::control(State z) const noexcept {
+  // U(z) = outer(z) if V(z) > level, inner(z) if V(z) ≤ level (Theorems of §4.1 and §4.2).
+  return active_branch(z) == 1 ? inner_->control(z) : outer_->control(z);
+}
+
+std::string SwitchedLaw::describe() const {
+  std::ostringstream s;
+  s << label_ << ": [" << outer_->describe() << "] while V > " << level_ << ", then [" << inner_->describe() << "]";
+  return s.str();
+}
+
+}  // namespace hosm

@@ -1,0 +1,33 @@
+# Unit tests (label: unit), regression tests on the physical models (label: regression),
+# benchmarks (not run by ctest; `make bench`). Files are globbed: add a file, re-run make.
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+find_package(benchmark REQUIRED)
+include(GoogleTest)
+
+file(GLOB HOSM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(hosm_unit_tests ${HOSM_UNIT_TESTS})
+target_link_libraries(hosm_unit_tests PRIVATE hosm::controller GTest::gtest_main rapidcheck)
+if(TARGET hosm_app)
+  target_link_libraries(hosm_unit_tests PRIVATE hosm_app)
+  target_compile_definitions(hosm_unit_tests PRIVATE HOSM_BINARY="$<TARGET_FILE:hosm>")
+  add_dependencies(hosm_unit_tests hosm)
+endif()
+gtest_discover_tests(hosm_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+if(TARGET hosm_app)
+  file(GLOB HOSM_REGRESSION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/regression/*.cpp)
+  if(HOSM_REGRESSION_TESTS)
+    add_executable(hosm_regression_tests ${HOSM_REGRESSION_TESTS})
+    target_link_libraries(hosm_regression_tests PRIVATE hosm_app GTest::gtest_main)
+    target_compile_definitions(hosm_regression_tests PRIVATE HOSM_BINARY="$<TARGET_FILE:hosm>")
+    gtest_discover_tests(hosm_regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)
+  endif()
+endif()
+
+file(GLOB HOSM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+add_executable(hosm_bench ${HOSM_BENCHES})
+target_link_libraries(hosm_bench PRIVATE hosm::controller benchmark::benchmark)
+if(TARGET hosm_app)
+  target_link_libraries(hosm_bench PRIVATE hosm_app)
+endif()
