@@ -51,6 +51,7 @@ inline double integral_W(double z, double v, double m) {
 }  // namespace
 
 void NestedChain::finalize() {
+  bounded = q[ix(r)] == 0.0 || (r == 1 && m[1] * q[1] == 0.0);
   linear = true;
   for (int i = 1; i <= r; ++i) linear = linear && m[ix(i)] == 1.0 && q[ix(i)] == 1.0;
   double dmax = std::max({1.0, degree_v, std::fabs(degree_u)});
@@ -96,7 +97,8 @@ double NestedChain::control_direct(const double* z) const noexcept {
     sv = -sign0(w);          // v_i = −l_i ⌊w_i⌉^{q_i}
     if (sv != 0.0) lv = log_l[ix(i)] + q[ix(i)] * std::log(std::fabs(w));
   }
-  return sv == 0.0 ? 0.0 : sv * std::exp(lv);
+  if (sv == 0.0) return 0.0;
+  return bounded ? sv * l[ix(r)] : sv * std::exp(lv);  // κ = −1/r: exactly ±l_r
 }
 
 double NestedChain::control(State z) const noexcept {

@@ -29,6 +29,7 @@ struct NestedChain {
   // Fast-path data (precomputed at construction, see nested.cpp).
   std::array<double, kMaxOrder + 1> log_l{};
   std::array<double, kMaxOrder + 1> inv_p{};
+  bool bounded = false;  // κ = −1/r: u = ±l_r (degree 0)
   bool linear = false;  // κ = 0: every power is 1 and the law is exactly linear
   int safe_log2 = 0;  // |log2 of the homogeneous size| below which no intermediate overflows
 

@@ -1,0 +1,174 @@
+// The analysis: the decay constant on the unit level set, the gain search, the levels A and E,
+// the settling-time bounds, and what happens with the paper's own gains l = (1, 3, 10).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <random>
+
+#include "hosm/analysis.hpp"
+#include "hosm/hong.hpp"
+
+using namespace hosm;
+
+namespace {
+
+// RK4 on the pure chain ż_i = z_{i+1}, ż_r = ω(z).
+void rk4_step(const Law& law, std::vector<double>& z, double dt) {
+  const std::size_t r = z.size();
+  auto f = [&](const std::vector<double>& s, std::vector<double>& d) {
+    for (std::size_t i = 0; i + 1 < r; ++i) d[i] = s[i + 1];
+    d[r - 1] = law.control(s);
+  };
+  std::vector<double> k1(r), k2(r), k3(r), k4(r), t(r);
+  f(z, k1);
+  for (std::size_t i = 0; i < r; ++i) t[i] = z[i] + dt / 2 * k1[i];
+  f(t, k2);
+  for (std::size_t i = 0; i < r; ++i) t[i] = z[i] + dt / 2 * k2[i];
+  f(t, k3);
+  for (std::size_t i = 0; i < r; ++i) t[i] = z[i] + dt * k3[i];
+  f(t, k4);
+  for (std::size_t i = 0; i < r; ++i) z[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
+}
+
+const std::vector<double>& tuned_r3() {  // tuned once for κ ∈ {−1/3, −1/4}
+  static const std::vector<double> g = [] {
+    TuneOptions t;
+    t.kappas = {-1.0 / 3, -0.25};
+    const TuneResult res = tune_gains(3, t);
+    EXPECT_TRUE(res.ok) << res.message;
+    return res.gains;
+  }();
+  return g;
+}
+
+}  // namespace
+
+TEST(Analysis, SmoothnessOfHongsLyapunovFunctionDependsOnTheSignOfKappa) {
+  const double l[] = {1, 3, 10};
+  EXPECT_FALSE(smoothness_failure(HongLaw(3, -0.25, l).chain()).has_value());
+  EXPECT_FALSE(smoothness_failure(HongLaw(3, 0.0, l).chain()).has_value());
+  const auto why = smoothness_failure(HongLaw(3, 0.25, l).chain());
+  ASSERT_TRUE(why.has_value());
+  EXPECT_NE(why->find("z_2 = 0"), std::string::npos) << *why;
+  EXPECT_FALSE(smoothness_failure(HongModifiedLaw(3, -1.0 / 3, l, 1.0).chain()).has_value());
+}
+
+// The paper's gains l = (1, 3, 10) do not make V^H decrease on the whole unit level set for
+// κ = −1/4: the analysis finds a point where V̇ > 0, and the closed loop really climbs there.
+TEST(Analysis, PaperGainsFailTheLevelSetCheckAndTheFailureIsReal) {
+  const double l[] = {1, 3, 10};
+  const HongLaw h(3, -0.25, l);
+  const DecayReport d = check_decay({h, h, h.weights(), h.decay_exponent()});
+  ASSERT_FALSE(d.decreasing);
+  ASSERT_EQ(d.worst_point.size(), 3u);
+  EXPECT_NEAR(h.value(d.worst_point), 1.0, 1e-9);
+  std::vector<double> z = d.worst_point;
+  for (int k = 0; k < 100; ++k) rk4_step(h, z, 1e-4);
+  EXPECT_GT(h.value(z), 1.0 + 1e-3);  // V grew along the trajectory
+}
+
+TEST(Analysis, TunedGainsPassForEveryKappaTheyWereTunedFor) {
+  const auto& g = tuned_r3();
+  for (double k : {-1.0 / 3, -0.25}) {
+    const HongLaw h(3, k, g);
+    const DecayReport d = check_decay({h, h, h.weights(), h.decay_exponent()});
+    EXPECT_TRUE(d.decreasing) << k;
+    EXPECT_GT(d.C, 0.0);
+    EXPECT_TRUE(d.geometric_condition);
+    const RobustLaw u(std::shared_ptr<const Law>(&h, [](const Law*) {}), {2.0, 4.0, 1.0});
+    const RobustReport rr = check_robust({h, h, h.weights(), h.decay_exponent()}, u, {2000, 2, 100});
+    EXPECT_TRUE(rr.ok) << rr.worst_excess << " " << rr.worst_ratio;
+  }
+}
+
+TEST(Analysis, TuneReportsFailureWhenNoGainIsAllowedToBeLargeEnough) {
+  TuneOptions t;
+  t.kappas = {-0.25};
+  t.l_max = 0.05;
+  const TuneResult res = tune_gains(3, t);
+  EXPECT_FALSE(res.ok);
+  EXPECT_NE(res.message.find("stage"), std::string::npos);
+}
+
+// Theorem 1: along trajectories of the pure chain V decreases and
+// V(t)^{1−α} ≤ V(0)^{1−α} − C (1−α) t, so the settling time is at most V0^{1−α}/(C(1−α)).
+TEST(Analysis, LyapunovFunctionDecreasesAtTheCertifiedRateAlongTrajectories) {
+  const auto& g = tuned_r3();
+  const HongLaw h(3, -0.25, g);
+  const DecayReport d = check_decay({h, h, h.weights(), h.decay_exponent()});
+  ASSERT_TRUE(d.decreasing);
+  const double a = h.decay_exponent(), C = d.C;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n01;
+  for (int trial = 0; trial < 6; ++trial) {
+    std::vector<double> z{n01(rng), n01(rng), n01(rng)};
+    const double V0 = h.value(z);
+    double Vprev = V0, t = 0.0;
+    const double dt = 2e-5;
+    while (t < 3.0) {
+      rk4_step(h, z, dt);
+      t += dt;
+      const double V = h.value(z);
+      if (V < 1e-7 * V0) break;  // below this the discretisation chatter dominates
+      ASSERT_LE(V, Vprev * (1 + 1e-9)) << "trial " << trial << " t " << t;
+      ASSERT_LE(std::pow(V, 1 - a), std::pow(V0, 1 - a) - 0.98 * C * (1 - a) * t + 1e-9) << "t " << t;
+      Vprev = V;
+    }
+    EXPECT_LE(t, finite_time_bound(V0, C, a));
+  }
+}
+
+TEST(Analysis, SettlingBoundFormulas) {
+  EXPECT_DOUBLE_EQ(finite_time_bound(1.0, 2.0, 0.5), 1.0);
+  EXPECT_TRUE(std::isnan(finite_time_bound(1.0, -1.0, 0.5)));  // C ≤ 0: no bound
+  EXPECT_DOUBLE_EQ(fixed_time_reach_bound(1.0, 2.0, 1.5), 1.0);
+  // T_u decreases as E grows (the paper's E^{+k1/(2+k1)} would make it grow).
+  const auto b1 = fixed_time_bound(1.0, 1.0, 0.25, 1.0, 1.0, 6.0 / 7.0);
+  const auto b2 = fixed_time_bound(10.0, 1.0, 0.25, 1.0, 1.0, 6.0 / 7.0);
+  EXPECT_LT(b2.T_u, b1.T_u);
+  EXPECT_DOUBLE_EQ(b1.T_u, (2 + 0.25) / 0.25);
+  // T_f for Hong's near law, (2+k2) B^{−k2/(2+k2)}/(−k2 C), as printed in §4.2.
+  EXPECT_NEAR(b1.T_f, (2 - 0.25) / 0.25, 1e-12);
+}
+
+// (Condition_Saturation): on {V̄_k ≤ A}, |ω̄_k| ≤ l_r, and A is the largest such level.
+TEST(Analysis, LevelAKeepsTheInnerLawBelowLr) {
+  const auto& g = tuned_r3();
+  const HongModifiedLaw inner(3, -0.25, g, 1.0);
+  const HomogeneousPair pair{inner, inner, inner.weights(), inner.decay_exponent()};
+  const double A = level_A(pair, g.back());
+  ASSERT_GT(A, 0.0);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> n01;
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  double worst = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    std::vector<double> y{n01(rng), n01(rng), n01(rng)}, z(3);
+    const double s = std::pow(A * (k % 2 ? 1.0 : u01(rng)) / inner.value(y), 1.0 / inner.degree());
+    dilate(inner.weights(), s, y, z);
+    worst = std::max(worst, std::fabs(inner.control(z)));
+  }
+  EXPECT_LE(worst, g.back() * (1 + 1e-9));
+  EXPECT_GT(worst, 0.95 * g.back());  // and A is not needlessly small
+}
+
+// (eq:a): E makes {V_{k1} ≤ E} ⊂ {V_{k2} ≤ B}; the exterior minimum is what guarantees it.
+TEST(Analysis, LevelENestsTheSets) {
+  const auto& g = tuned_r3();
+  const HongLaw far(3, 0.25, g), near(3, -0.25, g);
+  const HomogeneousPair pf{far, far, far.weights(), far.decay_exponent()};
+  const HomogeneousPair pn{near, near, near.weights(), near.decay_exponent()};
+  const double B = 1.0;
+  const LevelE E = level_E(pf, pn, B);
+  ASSERT_GT(E.exterior, 0.0);
+  EXPECT_LE(E.exterior, E.boundary);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n01;
+  for (int k = 0; k < 20000; ++k) {
+    std::vector<double> z{n01(rng), n01(rng), n01(rng)};
+    const double s = std::pow(10.0, 2 * n01(rng));
+    for (auto& x : z) x *= s;
+    if (far.value(z) <= E.exterior) EXPECT_LE(near.value(z), B * (1 + 1e-6)) << z[0] << " " << z[1] << " " << z[2];
+  }
+}

@@ -1,0 +1,236 @@
+// Hong's law ω^H_κ (Theorem 2), the modified law ω^HM_κ (Theorem 3) and their Lyapunov
+// functions: homogeneity under the dilation, agreement with the formulas as printed,
+// exact gradients, the special members κ = 0 and κ = −1/r, values worked by hand, and
+// finiteness at extreme inputs.
+#include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <cfloat>
+#include <cmath>
+
+#include "hosm/baselines.hpp"
+#include "hosm/homogeneity.hpp"
+#include "hosm/hong.hpp"
+#include "support/reference.hpp"
+#include "controller/test_laws_support.hpp"
+
+using namespace hosm;
+using hosm::testing::close;
+using hosm::testing::uniform;
+
+namespace {
+
+struct Case {
+  int r;
+  double kappa;
+  std::vector<double> l, z;
+};
+
+rc::Gen<Case> hong_case(bool nonpositive_kappa = false) {
+  return rc::gen::mapcat(rc::gen::inRange(1, 9), [=](int r) {
+    return rc::gen::apply(
+        [r](double k, std::vector<double> l, std::vector<double> z) { return Case{r, k, l, z}; },
+        uniform(-1.0 / r, nonpositive_kappa ? 0.0 : 1.0 / r), hosm::testing::gains(r), hosm::testing::state(r));
+  });
+}
+
+}  // namespace
+
+// ω(ζ_ε z) = ε^{p_r+κ} ω(z) and V(ζ_ε z) = ε^{2+κ} V(z) (Theorem 2).
+RC_GTEST_PROP(HongLaw, IsHomogeneousOfDegreePrPlusKappa, ()) {
+  const Case c = *hong_case();
+  const double eps = std::pow(10.0, *uniform(-2, 2));
+  const HongLaw h(c.r, c.kappa, c.l);
+  std::vector<double> zd(c.z.size());
+  dilate(h.weights(), eps, c.z, zd);
+  const double du = h.weights().control_degree();
+  RC_ASSERT(close(h.control(zd), std::pow(eps, du) * h.control(c.z), 1e-7, 1e-250));
+  RC_ASSERT(close(h.value(zd), std::pow(eps, 2.0 + c.kappa) * h.value(c.z), 1e-9, 1e-250));
+}
+
+RC_GTEST_PROP(HongModifiedLaw, IsHomogeneous, ()) {
+  const Case c = *hong_case(true);
+  const double cc = *uniform(1.0, 4.0);
+  const double eps = std::pow(10.0, *uniform(-2, 2));
+  const HongModifiedLaw h(c.r, c.kappa, c.l, cc);
+  std::vector<double> zd(c.z.size());
+  dilate(h.weights(), eps, c.z, zd);
+  RC_ASSERT(close(h.control(zd), std::pow(eps, h.weights().control_degree()) * h.control(c.z), 1e-7, 1e-250));
+  RC_ASSERT(close(h.value(zd), std::pow(eps, cc + 1.0) * h.value(c.z), 1e-9, 1e-250));
+}
+
+// The fast log-domain evaluation equals Theorem 2's recursion evaluated term by term.
+RC_GTEST_PROP(HongLaw, AgreesWithThePrintedRecursion, ()) {
+  const Case c = *hong_case();
+  const HongLaw h(c.r, c.kappa, c.l);
+  RC_ASSERT(close(h.control(c.z), reference::hong(c.z, c.kappa, c.l), 1e-9, 1e-200));
+  RC_ASSERT(close(h.value(c.z), reference::hong_V(c.z, c.kappa, c.l), 1e-7, 1e-200));
+}
+
+RC_GTEST_PROP(HongModifiedLaw, AgreesWithThePrintedRecursion, ()) {
+  const Case c = *hong_case(true);
+  const double cc = *uniform(1.0, 4.0);
+  const HongModifiedLaw h(c.r, c.kappa, c.l, cc);
+  double V = 0;
+  const double u = reference::hm(c.z, c.kappa, c.l, cc, &V);
+  RC_ASSERT(close(h.control(c.z), u, 1e-9, 1e-200));
+  RC_ASSERT(close(h.value(c.z), V, 1e-7, 1e-200));
+}
+
+// ∇V by the reverse pass equals central differences where V is C¹ (κ ≤ 0).
+RC_GTEST_PROP(HongLaw, GradientMatchesFiniteDifferences, ()) {
+  const Case c = *hong_case(true);
+  const HongLaw h(c.r, c.kappa, c.l);
+  std::vector<double> g(c.z.size());
+  h.gradient(c.z, g);
+  double gnorm = 0;
+  for (double x : g) gnorm = std::max(gnorm, std::fabs(x));
+  for (std::size_t i = 0; i < c.z.size(); ++i) {
+    auto zp = c.z, zm = c.z;
+    const double step = 1e-6 * std::max(1e-3, std::fabs(c.z[i]));
+    zp[i] += step;
+    zm[i] -= step;
+    const double fd = (h.value(zp) - h.value(zm)) / (2 * step);
+    RC_ASSERT(std::fabs(fd - g[i]) <= 1e-4 * std::max(gnorm, 1e-12) + 1e-6 * std::fabs(g[i]));
+  }
+}
+
+RC_GTEST_PROP(HongModifiedLaw, GradientMatchesFiniteDifferences, ()) {
+  const Case c = *hong_case(true);
+  const HongModifiedLaw h(c.r, c.kappa, c.l, 1.5);
+  std::vector<double> g(c.z.size());
+  h.gradient(c.z, g);
+  double gnorm = 0;
+  for (double x : g) gnorm = std::max(gnorm, std::fabs(x));
+  for (std::size_t i = 0; i < c.z.size(); ++i) {
+    auto zp = c.z, zm = c.z;
+    const double step = 1e-6 * std::max(1e-3, std::fabs(c.z[i]));
+    zp[i] += step;
+    zm[i] -= step;
+    const double fd = (h.value(zp) - h.value(zm)) / (2 * step);
+    RC_ASSERT(std::fabs(fd - g[i]) <= 1e-4 * std::max(gnorm, 1e-12) + 1e-6 * std::fabs(g[i]));
+  }
+}
+
+// κ = 0 is the linear member of Hong's family: −l_r(z_r + l_{r−1}(z_{r−1} + ...)).
+RC_GTEST_PROP(HongLaw, KappaZeroIsLinearFeedback, ()) {
+  const Case c = *hong_case();
+  const HongLaw h(c.r, 0.0, c.l);
+  const LinearFeedback lin = LinearFeedback::from_nested(c.l);
+  RC_ASSERT(close(h.control(c.z), lin.control(c.z), 1e-12, 1e-300));
+}
+
+// κ = −1/r: p_{r+1} = 0, so |ω| = l_r wherever w_r ≠ 0 (Section 4.1), for both laws.
+RC_GTEST_PROP(HongLaw, KappaMinusOneOverRIsBounded, ()) {
+  const Case c = *hong_case();
+  const HongLaw h(c.r, -1.0 / c.r, c.l);
+  const HongModifiedLaw hm(c.r, -1.0 / c.r, c.l, 2.0);
+  RC_ASSERT(std::fabs(h.control(c.z)) == c.l.back());
+  RC_ASSERT(std::fabs(hm.control(c.z)) == c.l.back());
+}
+
+// Both laws are odd: ω(−z) = −ω(z), V(−z) = V(z).
+RC_GTEST_PROP(HongLaw, IsOdd, ()) {
+  const Case c = *hong_case();
+  const HongLaw h(c.r, c.kappa, c.l);
+  auto mz = c.z;
+  for (auto& x : mz) x = -x;
+  RC_ASSERT(h.control(mz) == -h.control(c.z));
+  RC_ASSERT(close(h.value(mz), h.value(c.z), 1e-14));
+}
+
+// Hand-worked values.
+TEST(HongLaw, OrderOneByHand) {
+  // r = 1: v_1 = −l_1 ⌊z_1⌉^{1+κ}; V = |z_1|^{2+κ}/(2+κ).
+  const double l[] = {2.0};
+  const HongLaw h(1, -0.5, l);
+  const double z[] = {4.0};
+  EXPECT_DOUBLE_EQ(h.control(z), -2.0 * 2.0);  // −2 · 4^{1/2}
+  EXPECT_DOUBLE_EQ(h.value(z), std::pow(4.0, 1.5) / 1.5);
+  const HongLaw sliding(1, -1.0, l);  // κ = −1: the first-order sliding mode −l_1 sign(z_1)
+  const double zn[] = {-0.01};
+  EXPECT_EQ(sliding.control(zn), 2.0);
+  EXPECT_DOUBLE_EQ(sliding.value(zn), 0.01);
+}
+
+TEST(HongLaw, OrderTwoByHand) {
+  // r = 2, κ = −1/2: p = (1, 1/2), β_0 = 1/2, β_1 = 2, exponents q = (1, 0):
+  // u = −l_2 sign(⌊z_2⌉² − ⌊v_1⌉²) with v_1 = −l_1 |z_1|^{1/2} sign z_1.
+  const double l[] = {1.0, 3.0};
+  const HongLaw h(2, -0.5, l);
+  EXPECT_DOUBLE_EQ(h.beta(0), 0.5);
+  EXPECT_DOUBLE_EQ(h.beta(1), 2.0);
+  const double z[] = {4.0, -1.0};  // v_1 = −2, w_2 = 1 − 4 < 0  ⇒ ... sign(z_2 − v_1) = sign(1) > 0
+  EXPECT_EQ(h.control(z), -3.0);
+  // V = W_1 + W_2 = |z_1|^{3/2}/(3/2) + ∫_{v_1}^{z_2} (⌊s⌉² − ⌊v_1⌉²) ds
+  //   = 8/1.5 + [(|−1|³ − |−2|³)/3 − (−4)(−1 + 2)] = 16/3 + (−7/3 + 4).
+  EXPECT_NEAR(h.value(z), 16.0 / 3.0 - 7.0 / 3.0 + 4.0, 1e-12);
+  // κ = 1/2: p = (1, 3/2), β_0 = 3/2, β_1 = 5/3 − 1 = 2/3, q_2 = 2/(3/2 · 2/3) = 2.
+  const HongLaw hp(2, 0.5, l);
+  const double z2[] = {1.0, 0.0};  // v_1 = −1, w_2 = 0 − (−1) = 1, u = −3
+  EXPECT_DOUBLE_EQ(hp.control(z2), -3.0);
+}
+
+TEST(HongLaw, RejectsBadParameters) {
+  const double l3[] = {1, 3, 10};
+  EXPECT_THROW(HongLaw(3, 0.34, l3), std::invalid_argument);
+  EXPECT_THROW(HongLaw(3, -0.34, l3), std::invalid_argument);
+  EXPECT_THROW(HongLaw(2, 0.0, l3), std::invalid_argument);
+  const double bad[] = {1, -3, 10};
+  EXPECT_THROW(HongLaw(3, 0.0, bad), std::invalid_argument);
+  EXPECT_THROW(HongModifiedLaw(3, 0.1, l3, 1.0), std::invalid_argument);
+  EXPECT_THROW(HongModifiedLaw(3, -0.1, l3, 0.5), std::invalid_argument);
+  EXPECT_NO_THROW(HongLaw(3, -1.0 / 3.0, l3));
+}
+
+// Every output finite for every finite input, zeros, 1e-300 and 1e300 included.
+TEST(HongLaw, FiniteAtExtremeInputs) {
+  const double vals[] = {0.0, 1e-300, -1e-300, 1e300, -1e300, 1.0, DBL_MAX, -DBL_MAX, 4.9e-324};
+  const double l[] = {1, 3, 10, 20};
+  for (double kappa : {-0.25, -0.1, 0.0, 0.1, 0.25}) {
+    const HongLaw h(4, kappa, l);
+    for (double a : vals)
+      for (double b : vals)
+        for (double c : vals)
+          for (double d : {0.0, 1e300, -1e-300}) {
+            const double z[] = {a, b, c, d};
+            EXPECT_TRUE(std::isfinite(h.control(z))) << kappa << " " << a << " " << b << " " << c << " " << d;
+            EXPECT_TRUE(std::isfinite(h.value(z))) << kappa << " " << a << " " << b << " " << c << " " << d;
+            if (kappa <= 0) {
+              const HongModifiedLaw hm(4, kappa, l, 1.5);
+              EXPECT_TRUE(std::isfinite(hm.control(z)));
+              EXPECT_TRUE(std::isfinite(hm.value(z)));
+            }
+          }
+  }
+}
+
+// Far from 1 the law is evaluated through its homogeneity; it must still be exact there.
+TEST(HongLaw, ExactAtExtremeScalesThroughHomogeneity) {
+  const double l[] = {1, 3, 10};
+  const HongLaw h(3, -0.25, l);
+  const double z1[] = {0.3, -0.7, 1.1};
+  for (double eps : {1e-80, 1e-40, 1e40, 1e80}) {
+    double zd[3];
+    dilate(h.weights(), eps, z1, zd);
+    EXPECT_TRUE(close(h.control(zd), std::pow(eps, h.weights().control_degree()) * h.control(z1), 1e-9)) << eps;
+    EXPECT_TRUE(close(h.value(zd), std::pow(eps, 2 - 0.25) * h.value(z1), 1e-9)) << eps;
+  }
+  const double zero[] = {0, 0, 0};
+  EXPECT_EQ(h.control(zero), 0.0);
+  EXPECT_EQ(h.value(zero), 0.0);
+}
+
+// Near z_i = v_{i−1} the closed form of W_i cancels; the series keeps V exact (V ≥ 0 and
+// smooth in the distance to the surface: W ≈ (m/2)|v|^{m−1} (z − v)²).
+TEST(HongLaw, LyapunovAccurateNearTheSlidingSurfaces) {
+  const double l[] = {1, 3};
+  const HongLaw h(2, -0.25, l);
+  const double z1 = 0.81, v1 = -l[0] * std::pow(z1, 0.75), m = h.beta(1);
+  const double W1 = std::pow(z1, 1.75) / 1.75;
+  for (double d : {1e-2, 1e-3, 1e-4}) {
+    const double z[] = {z1, v1 + d};
+    const double W2 = 0.5 * m * std::pow(std::fabs(v1), m - 1) * d * d;
+    EXPECT_NEAR((h.value(z) - W1) / W2, 1.0, 1e-2 + 10 * d) << d;
+  }
+}
