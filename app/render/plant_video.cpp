@@ -1,0 +1,322 @@
+#include "render/plant_video.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+#include <system_error>
+
+#include "render/gl_context.hpp"
+#include "render/video_encoder.hpp"
+#include "report/atomic_file.hpp"
+
+namespace hosm::app {
+
+namespace {
+
+constexpr int kPlotPoints = 600;  // per line, below mjMAXLINEPNT
+
+// The parts of one frame a panel occupies.
+struct PanelRects {
+  mjrRect scene, plot_z, plot_u;
+};
+
+PanelRects layout_panel(int x0, int width, int height) {
+  const int plots = height * 36 / 100;
+  PanelRects r{};
+  r.scene = {x0, plots, width, height - plots};
+  if (width >= 480) {  // wide: plots side by side
+    r.plot_z = {x0, 0, width / 2, plots};
+    r.plot_u = {x0 + width / 2, 0, width - width / 2, plots};
+  } else {             // narrow (side-by-side mode): stacked
+    r.plot_z = {x0, plots / 2, width, plots - plots / 2};
+    r.plot_u = {x0, 0, width, plots / 2};
+  }
+  return r;
+}
+
+void style_figure(mjvFigure& f, const char* title, double duration) {
+  mjv_defaultFigure(&f);
+  std::snprintf(f.title, sizeof f.title, "%s", title);
+  std::snprintf(f.xlabel, sizeof f.xlabel, "%s", "t [s]");
+  f.flg_extend = 0;
+  f.flg_legend = 1;
+  f.flg_ticklabel[0] = 1;
+  f.flg_ticklabel[1] = 1;
+  f.gridsize[0] = 5;
+  f.gridsize[1] = 4;
+  f.range[0][0] = 0.0f;
+  f.range[0][1] = static_cast<float>(duration);
+  f.figurergba[3] = 0.9f;
+  f.legendrgba[3] = 0.5f;
+  std::snprintf(f.xformat, sizeof f.xformat, "%s", "%.0f");
+  std::snprintf(f.yformat, sizeof f.yformat, "%s", "%.2g");
+}
+
+// The scene, camera and plots of one panel; a scratch mjData holds the replayed pose.
+class PanelView {
+ public:
+  PanelView(const VideoPanel& p) : p_(p), d_(mj_makeData(p.model)) {
+    mjv_defaultScene(&scn_);
+    mjv_makeScene(p.model, &scn_, 2000);
+    mjv_defaultOption(&opt_);
+    for (int i = 0; i < mjNGROUP; ++i) opt_.sitegroup[i] = 0;  // sensor sites are not for show
+    mjv_defaultCamera(&cam_);
+    if (p.layout.camera >= 0) {
+      cam_.type = mjCAMERA_FIXED;
+      cam_.fixedcamid = p.layout.camera;
+    }
+    place_reference();
+    fig_z_ = std::make_unique<mjvFigure>();  // ~800 KB each: never on the stack
+    fig_u_ = std::make_unique<mjvFigure>();
+    style_figure(*fig_z_, "log10 |z_i|", p.duration);
+    fig_z_->range[1][0] = -6.0f;
+    fig_z_->range[1][1] = 1.0f;
+    style_figure(*fig_u_, "u", p.duration);
+    const int r = p.layout.order;
+    static const float colors[4][3] = {{0.95f, 0.35f, 0.25f}, {0.3f, 0.75f, 0.95f}, {0.95f, 0.85f, 0.3f}, {0.6f, 0.6f, 0.6f}};
+    for (int i = 0; i < r; ++i) {
+      std::snprintf(fig_z_->linename[i], sizeof fig_z_->linename[i], "z%d", i + 1);
+      std::copy(colors[i % 3], colors[i % 3] + 3, fig_z_->linergb[i]);
+    }
+    std::snprintf(fig_z_->linename[r], sizeof fig_z_->linename[r], "%s", "thr");
+    std::copy(colors[3], colors[3] + 3, fig_z_->linergb[r]);
+    std::snprintf(fig_u_->linename[0], sizeof fig_u_->linename[0], "%s", "u");
+    fig_u_->flg_legend = 0;
+    const std::size_t n = p.trajectory->samples.size();
+    stride_ = std::max<std::size_t>(1, (n + kPlotPoints - 1) / kPlotPoints);
+  }
+  ~PanelView() { mjv_freeScene(&scn_); }
+  PanelView(const PanelView&) = delete;
+  PanelView& operator=(const PanelView&) = delete;
+
+  void draw(const mjrContext& con, const PanelRects& rects, std::size_t frame) {
+    const auto& frames = *p_.frames;
+    const Snapshot& s = frames[std::min(frame, frames.size() - 1)];
+    pose(s);
+    mjv_updateScene(p_.model, d_.get(), &opt_, nullptr, &cam_, mjCAT_ALL, &scn_);
+    mjr_render(rects.scene, &scn_, &con);
+    overlay(con, rects.scene, s, frame >= frames.size() - 1);
+    fill_plots(s.sample);
+    mjr_figure(rects.plot_z, fig_z_.get(), &con);
+    mjr_figure(rects.plot_u, fig_u_.get(), &con);
+  }
+
+ private:
+  // The reference marker (mocap body "reference") placed at q_ref: rotated about the hinge
+  // axis or shifted along the slide axis from where the model defines it.
+  void place_reference() {
+    const mjModel* m = p_.model;
+    const auto& lay = p_.layout;
+    mj_resetData(m, d_.get());
+    mj_fwdPosition(m, d_.get());
+    if (lay.mocap < 0) return;
+    const int body = mj_name2id(m, mjOBJ_BODY, "reference");
+    const double* axis = d_->xaxis + 3 * lay.joint;
+    double* pos = d_->mocap_pos + 3 * lay.mocap;
+    double* quat = d_->mocap_quat + 4 * lay.mocap;
+    mju_copy3(pos, m->body_pos + 3 * body);
+    mju_copy4(quat, m->body_quat + 4 * body);
+    if (lay.hinge) {
+      double rot[4], q0[4];
+      mju_axisAngle2Quat(rot, axis, p_.reference);
+      mju_copy4(q0, quat);
+      mju_mulQuat(quat, rot, q0);
+    } else {
+      mju_addToScl3(pos, axis, p_.reference);
+    }
+    mocap_pos_.assign(d_->mocap_pos, d_->mocap_pos + 3 * m->nmocap);
+    mocap_quat_.assign(d_->mocap_quat, d_->mocap_quat + 4 * m->nmocap);
+  }
+
+  void pose(const Snapshot& s) {
+    const mjModel* m = p_.model;
+    std::copy(s.qpos.begin(), s.qpos.end(), d_->qpos);
+    std::copy(s.qvel.begin(), s.qvel.end(), d_->qvel);
+    std::copy(s.act.begin(), s.act.end(), d_->act);
+    std::copy(mocap_pos_.begin(), mocap_pos_.end(), d_->mocap_pos);
+    std::copy(mocap_quat_.begin(), mocap_quat_.end(), d_->mocap_quat);
+    d_->time = s.t;
+    mj_fwdPosition(m, d_.get());  // poses only: no dynamics, no control callback
+  }
+
+  void overlay(const mjrContext& con, const mjrRect& rect, const Snapshot& s, bool last) {
+    char values[512];
+    std::snprintf(values, sizeof values, "%.2f s\n%s\n%s\n%.2e\n%+.3g%s%s", s.t, p_.law_label.c_str(),
+                  p_.kappa_text.empty() ? "-" : p_.kappa_text.c_str(), std::fabs(s.z.empty() ? 0.0 : s.z[0]), s.u,
+                  last && !p_.status.empty() ? "\n" : "", last ? p_.status.c_str() : "");
+    const char* labels = last && !p_.status.empty() ? "time\nlaw\nkappa\n|s|\nu\n" : "time\nlaw\nkappa\n|s|\nu";
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, rect, labels, values, &con);
+  }
+
+  // The plots show the run up to the frame's time, decimated to at most kPlotPoints.
+  void fill_plots(std::size_t upto) {
+    const auto& samples = p_.trajectory->samples;
+    upto = std::min(upto, samples.size());
+    const int r = p_.layout.order;
+    int n = 0;
+    for (std::size_t k = 0; k < upto && n < mjMAXLINEPNT; k += stride_, ++n) {
+      const Sample& s = samples[k];
+      const float t = static_cast<float>(s.t);
+      for (int i = 0; i < r; ++i) {
+        const double a = std::fabs(s.z[static_cast<std::size_t>(i)]);
+        fig_z_->linedata[i][2 * n] = t;
+        fig_z_->linedata[i][2 * n + 1] = static_cast<float>(std::clamp(std::log10(std::max(a, 1e-12)), -6.0, 1.0));
+      }
+      fig_u_->linedata[0][2 * n] = t;
+      fig_u_->linedata[0][2 * n + 1] = static_cast<float>(s.u);
+    }
+    for (int i = 0; i < r; ++i) fig_z_->linepnt[i] = n;
+    fig_u_->linepnt[0] = n;
+    // The threshold as a horizontal line across the whole plot.
+    const float thr = static_cast<float>(std::log10(p_.threshold));
+    fig_z_->linedata[r][0] = 0.0f;
+    fig_z_->linedata[r][1] = thr;
+    fig_z_->linedata[r][2] = static_cast<float>(p_.duration);
+    fig_z_->linedata[r][3] = thr;
+    fig_z_->linepnt[r] = 2;
+  }
+
+  const VideoPanel& p_;
+  DataPtr d_;
+  mjvScene scn_{};
+  mjvOption opt_{};
+  mjvCamera cam_{};
+  std::unique_ptr<mjvFigure> fig_z_, fig_u_;
+  std::vector<double> mocap_pos_, mocap_quat_;
+  std::size_t stride_ = 1;
+};
+
+// mjr_makeContext's offscreen buffer is sized from the model's visual settings: a copy of the
+// model asks for exactly the frame size.
+ModelPtr model_for_size(const mjModel* m, int width, int height) {
+  ModelPtr copy = copy_model(m);
+  copy->vis.global.offwidth = width;
+  copy->vis.global.offheight = height;
+  return copy;
+}
+
+class Progress {
+ public:
+  Progress(bool on, long total) : on_(on), total_(total), tty_(::isatty(2) != 0), t0_(clock::now()), last_(t0_) {}
+  void tick(long done) {
+    if (!on_) return;
+    const auto now = clock::now();
+    if (done < total_ && now - last_ < std::chrono::milliseconds(tty_ ? 250 : 5000)) return;
+    last_ = now;
+    const double dt = std::chrono::duration<double>(now - t0_).count();
+    std::fprintf(stderr, "%shosm: rendering frame %ld/%ld (%.0f fps)%s", tty_ ? "\r" : "", done, total_,
+                 dt > 0 ? done / dt : 0.0, tty_ && done < total_ ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  using clock = std::chrono::steady_clock;
+  bool on_;
+  long total_;
+  bool tty_;
+  clock::time_point t0_, last_;
+};
+
+void write_ppm(const std::filesystem::path& path, const std::vector<unsigned char>& rgb, int w, int h) {
+  write_atomically(path, [&](std::ostream& out) {
+    out << "P6\n" << w << ' ' << h << "\n255\n";
+    for (int y = h - 1; y >= 0; --y)  // bottom-up rows → top-down file
+      out.write(reinterpret_cast<const char*>(rgb.data() + static_cast<std::size_t>(y) * 3 * w), 3 * w);
+  });
+}
+
+// frames/ is filled under a temporary name and renamed when complete.
+class FramesDir {
+ public:
+  explicit FramesDir(std::filesystem::path dir) : dir_(std::move(dir)) {
+    if (dir_.empty()) return;
+    tmp_ = temporary_beside(dir_);
+    std::filesystem::remove_all(tmp_);
+    std::filesystem::create_directories(tmp_);
+  }
+  ~FramesDir() {
+    std::error_code ec;
+    if (!done_ && !tmp_.empty()) std::filesystem::remove_all(tmp_, ec);
+  }
+  FramesDir(const FramesDir&) = delete;
+  FramesDir& operator=(const FramesDir&) = delete;
+  [[nodiscard]] bool enabled() const { return !dir_.empty(); }
+  void add(long k, const std::vector<unsigned char>& rgb, int w, int h) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05ld.ppm", k);
+    write_ppm(tmp_ / name, rgb, w, h);
+  }
+  void commit() {
+    if (dir_.empty()) return;
+    std::filesystem::remove_all(dir_);
+    std::filesystem::rename(tmp_, dir_);
+    done_ = true;
+  }
+
+ private:
+  std::filesystem::path dir_, tmp_;
+  bool done_ = false;
+};
+
+}  // namespace
+
+VideoReport render_video(const std::vector<VideoPanel>& panels, const VideoSettings& st) {
+  if (panels.empty() || panels.size() > 2) throw std::invalid_argument("render_video: one or two panels");
+  for (const auto& p : panels)
+    if (p.model == nullptr || p.frames == nullptr || p.frames->empty() || p.trajectory == nullptr)
+      throw std::invalid_argument("render_video: a panel has no model or no frames");
+  const auto t0 = std::chrono::steady_clock::now();
+  const int W = st.width, H = st.height;
+
+  OffscreenGL gl(W, H);
+  VideoReport rep;
+  rep.renderer = gl.renderer();
+  std::fprintf(stderr, "hosm: OpenGL renderer: %s (OSMesa, offscreen)\n", rep.renderer.c_str());
+
+  // One GL context serves both panels: they show the same model file.
+  ModelPtr sized = model_for_size(panels.front().model, W, H);
+  mjrContext con;
+  mjr_defaultContext(&con);
+  mjr_makeContext(sized.get(), &con, H >= 360 ? mjFONTSCALE_100 : mjFONTSCALE_50);
+  struct FreeContext {
+    mjrContext* c;
+    ~FreeContext() { mjr_freeContext(c); }
+  } free_context{&con};
+  mjr_setBuffer(mjFB_OFFSCREEN, &con);
+  if (con.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("MuJoCo: the offscreen framebuffer is not available");
+
+  std::vector<std::unique_ptr<PanelView>> views;
+  for (const auto& p : panels) views.push_back(std::make_unique<PanelView>(p));
+
+  std::size_t nframes = 0;
+  for (const auto& p : panels) nframes = std::max(nframes, p.frames->size());
+  VideoEncoder enc(st.video, W, H, st.fps);
+  rep.codec = enc.codec_name();
+  FramesDir frames(st.frames_dir);
+  std::vector<unsigned char> rgb(static_cast<std::size_t>(W) * H * 3);
+  const int pw = W / static_cast<int>(panels.size());
+  Progress progress(st.progress, static_cast<long>(nframes));
+
+  for (std::size_t k = 0; k < nframes; ++k) {
+    mjr_rectangle({0, 0, W, H}, 0.08f, 0.08f, 0.1f, 1.0f);
+    for (std::size_t i = 0; i < views.size(); ++i)
+      views[i]->draw(con, layout_panel(static_cast<int>(i) * pw, pw, H), k);
+    if (panels.size() == 2) mjr_rectangle({pw - 1, 0, 2, H}, 0.9f, 0.9f, 0.9f, 1.0f);  // divider
+    mjr_readPixels(rgb.data(), nullptr, {0, 0, W, H}, &con);
+    enc.add_frame(rgb.data());
+    if (frames.enabled()) frames.add(static_cast<long>(k), rgb, W, H);
+    progress.tick(static_cast<long>(k + 1));
+  }
+  enc.finish();
+  frames.commit();
+  rep.frames = enc.frames();
+  rep.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return rep;
+}
+
+}  // namespace hosm::app

@@ -1,0 +1,49 @@
+#pragma once
+// The video of one or two runs of a MuJoCo plant: each run is a panel (the scene from the
+// model's fixed camera with the reference marker, an overlay with time, law, κ, |s| and u,
+// and live plots of log10|z_i| and u); two panels share one frame side by side.
+#include <mujoco/mujoco.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sim/mujoco_control.hpp"
+#include "sim/mujoco_plant.hpp"
+#include "sim/trajectory.hpp"
+
+namespace hosm::app {
+
+struct VideoPanel {
+  const mjModel* model = nullptr;      // the plant as simulated (geometry is all that is used)
+  PlantLayout layout;
+  const std::vector<Snapshot>* frames = nullptr;  // one snapshot per video frame
+  const Trajectory* trajectory = nullptr;         // for the plots
+  std::string law_label;                           // "HOSM fixed-time"
+  std::string kappa_text;                          // "-0.2 / 0.25", "" if none
+  double reference = 0;
+  double threshold = 1e-3;
+  double duration = 0;                             // x range of the plots
+  std::string status;                              // shown after the run, e.g. "DIVERGED"
+};
+
+struct VideoSettings {
+  int width = 640, height = 480, fps = 30;
+  std::filesystem::path video;        // the .mp4 to write (atomically)
+  std::filesystem::path frames_dir;   // empty: no PPM frames
+  bool progress = true;               // a progress line on stderr
+};
+
+struct VideoReport {
+  long frames = 0;
+  double wall_time = 0;
+  std::string renderer;  // GL_RENDERER; GL_VERSION
+  std::string codec;
+};
+
+/// Renders every frame (the longest panel sets the count; a shorter one holds its last
+/// frame), encodes H.264 MP4, and renames the outputs into place when complete.
+/// Throws std::runtime_error on a GL or encoder failure (nothing is left behind then).
+[[nodiscard]] VideoReport render_video(const std::vector<VideoPanel>& panels, const VideoSettings& settings);
+
+}  // namespace hosm::app

@@ -1,0 +1,33 @@
+# The cart (models/cart.xml, r = 3: the input is the drive's force rate) moved from x = 0 to
+# x_ref = 0.5 m under Hong's law ω^H_κ made robust (Theorem 4). The true plant is drawn in
+# the ranges; the input gain and a disturbance vary as in the paper:
+# ctrl = (3 + cos t)·u + sin t [N/s]. The law only knows the bounds derived from the ranges.
+# Gains: Hong's unit-chain gains (1, 3, 10), sped up by the time rescaling τ.
+name: cart-hong
+description: cart (force-rate input) under robust Hong's law, unknown friction, mass and gain
+plant:
+  type: mujoco
+  model: models/cart.xml
+  reference: 0.5
+  initial: {position: 0, velocity: 0}
+  nominal: {frictionloss: 0.3, damping: 0.5, armature: 0.1, mass: 1.0, gain: 1.0}
+  ranges:
+    frictionloss: [0.15, 0.45]    # Coulomb friction of the rail [N]
+    damping: [0.3, 0.7]           # viscous friction [N·s/m]
+    armature: [0.05, 0.15]        # reflected drive inertia [kg]
+    mass: [0.8, 1.2]              # cart mass [kg]
+    gain: [0.9, 1.1]              # drive force constant multiplier
+  seed: 5
+  disturbance:                    # ctrl = gamma(t)·u + phi(t)
+    phi: {type: sin, amplitude: 1, omega: 1}
+    gamma: {type: cos, amplitude: 1, omega: 1, offset: 3}
+  limits: {position: 2, velocity: 5, acceleration: 5}   # |ẍ| ≤ 5 m/s² is what φ̄ assumes
+law:
+  type: hong
+  kappa: -1/6
+  gains: [1, 3, 10]
+  tau: 1.5
+  robust: true
+  label: HOSM Hong
+sim: {duration: 5, control_period: 2.5e-4, timestep: 2.5e-4, threshold: 1e-3}
+video: {width: 640, height: 480, fps: 30}
