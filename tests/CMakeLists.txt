@@ -34,9 +34,15 @@ if(TARGET hosm_app)
   endif()
 endif()
 
-file(GLOB HOSM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+# Benchmarks: one binary, `make bench`. Every file registers BENCHMARK()s; main() comes from
+# benchmark_main (no BENCHMARK_MAIN in the sources).
+if(TARGET hosm_app)
+  file(GLOB HOSM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+else()
+  file(GLOB HOSM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_laws*.cpp)
+endif()
 add_executable(hosm_bench ${HOSM_BENCHES})
-target_link_libraries(hosm_bench PRIVATE hosm::controller benchmark::benchmark)
+target_link_libraries(hosm_bench PRIVATE hosm::controller benchmark::benchmark_main)
 target_include_directories(hosm_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET hosm_app)
   target_link_libraries(hosm_bench PRIVATE hosm_app)

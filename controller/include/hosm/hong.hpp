@@ -35,6 +35,9 @@ struct NestedChain {
 
   /// u = v_r (fast, no allocation, finite for every finite z).
   [[nodiscard]] double control(State z) const noexcept;
+  /// u for n states at once (z row-major n × r, u of size n): the stages run lane by lane so
+  /// that independent evaluations overlap; identical results to control() state by state.
+  void control_batch(std::span<const double> z, std::span<double> u) const noexcept;
   /// V(z) (finite for every finite z).
   [[nodiscard]] double lyapunov(State z) const noexcept;
   /// ∇V(z) by a reverse pass through the stages (exact derivatives; ±inf where V is not C¹).
@@ -59,6 +62,9 @@ class HongLaw final : public Law, public Lyapunov {
 
   [[nodiscard]] int order() const noexcept override { return chain_.r; }
   [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
+  void control_batch(std::span<const double> z, std::span<double> u) const noexcept override {
+    chain_.control_batch(z, u);
+  }
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
   void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
@@ -85,6 +91,9 @@ class HongModifiedLaw final : public Law, public Lyapunov {
 
   [[nodiscard]] int order() const noexcept override { return chain_.r; }
   [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
+  void control_batch(std::span<const double> z, std::span<double> u) const noexcept override {
+    chain_.control_batch(z, u);
+  }
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
   void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
