@@ -7,5 +7,7 @@ namespace hosm::app {
 void add_eval_command(CLI::App& app);     // cli/eval.cpp
 void add_analyze_command(CLI::App& app);  // cli/analyze.cpp
 void add_tune_command(CLI::App& app);     // cli/analyze.cpp
+void add_run_command(CLI::App& app);      // cli/run.cpp
+void add_sweep_command(CLI::App& app);    // cli/sweep.cpp
 
 }  // namespace hosm::app

@@ -1,0 +1,249 @@
+#include "sim/signals.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace hosm::app {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Smallest edge of the lattice {base + n·step + shift} strictly after t (t, base in seconds).
+double next_on_lattice(double t, double base, double step, double shift) {
+  const double eps = 1e-12 * std::max(1.0, std::fabs(t));
+  const double x = (t - base - shift) / step;
+  double n = std::floor(x);
+  double edge = base + shift + n * step;
+  while (edge <= t + eps) {
+    n += 1.0;
+    edge = base + shift + n * step;
+  }
+  return edge;
+}
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+void collect_noise(const SignalSpec& s, std::vector<std::uint64_t>& seeds, bool& smooth) {
+  switch (s.kind) {
+    case SignalSpec::Kind::noise:
+      seeds.push_back(s.seed);
+      smooth = false;
+      break;
+    case SignalSpec::Kind::square:
+      smooth = false;
+      break;
+    case SignalSpec::Kind::sum:
+      for (const auto& t : s.terms) collect_noise(t, seeds, smooth);
+      break;
+    default:
+      break;
+  }
+}
+}  // namespace
+
+SignalSpec SignalSpec::constant(double v) {
+  SignalSpec s;
+  s.kind = Kind::constant;
+  s.value = v;
+  return s;
+}
+SignalSpec SignalSpec::sine(double amplitude, double omega, double offset, double phase) {
+  SignalSpec s;
+  s.kind = Kind::sine;
+  s.amplitude = amplitude;
+  s.omega = omega;
+  s.offset = offset;
+  s.phase = phase;
+  return s;
+}
+SignalSpec SignalSpec::cosine(double amplitude, double omega, double offset, double phase) {
+  SignalSpec s = sine(amplitude, omega, offset, phase);
+  s.kind = Kind::cosine;
+  return s;
+}
+
+double SignalSpec::lower() const {
+  switch (kind) {
+    case Kind::constant: return value;
+    case Kind::sine:
+    case Kind::cosine:
+    case Kind::square:
+    case Kind::noise: return offset - std::fabs(amplitude);
+    case Kind::sum: {
+      double v = 0;
+      for (const auto& t : terms) v += t.lower();
+      return v;
+    }
+  }
+  return 0;
+}
+
+double SignalSpec::upper() const {
+  switch (kind) {
+    case Kind::constant: return value;
+    case Kind::sine:
+    case Kind::cosine:
+    case Kind::square:
+    case Kind::noise: return offset + std::fabs(amplitude);
+    case Kind::sum: {
+      double v = 0;
+      for (const auto& t : terms) v += t.upper();
+      return v;
+    }
+  }
+  return 0;
+}
+
+std::string SignalSpec::describe() const {
+  auto with_offset = [&](const std::string& body) {
+    return offset == 0.0 ? body : num(offset) + " + " + body;
+  };
+  switch (kind) {
+    case Kind::constant: return num(value);
+    case Kind::sine:
+    case Kind::cosine: {
+      std::string arg = (omega == 1.0 ? std::string("t") : num(omega) + "·t");
+      if (phase != 0.0) arg += " + " + num(phase);
+      const std::string f = (kind == Kind::sine ? "sin(" : "cos(") + arg + ")";
+      return with_offset((amplitude == 1.0 ? std::string() : num(amplitude) + "·") + f);
+    }
+    case Kind::square:
+      return with_offset(num(amplitude) + "·square(period " + num(period) + ", duty " + num(duty) + ")");
+    case Kind::noise:
+      return with_offset(num(amplitude) + "·noise(hold " + num(hold) + ", seed " + std::to_string(seed) + ")");
+    case Kind::sum: {
+      std::string s;
+      for (const auto& t : terms) s += (s.empty() ? "" : " + ") + ("(" + t.describe() + ")");
+      return s.empty() ? "0" : s;
+    }
+  }
+  return "?";
+}
+
+Signal::Signal(SignalSpec spec) : spec_(std::move(spec)) {
+  std::vector<std::uint64_t> seeds;
+  collect_noise(spec_, seeds, smooth_);
+  for (auto sd : seeds) {
+    NoiseState n;
+    n.seed = sd;
+    n.engine.seed(sd);
+    noise_.push_back(n);
+  }
+}
+
+double Signal::operator()(double t) {
+  std::size_t slot = 0;
+  return eval(spec_, slot, t);
+}
+
+double Signal::eval(const SignalSpec& s, std::size_t& slot, double t) {
+  switch (s.kind) {
+    case SignalSpec::Kind::constant: return s.value;
+    case SignalSpec::Kind::sine: return s.offset + s.amplitude * std::sin(s.omega * t + s.phase);
+    case SignalSpec::Kind::cosine: return s.offset + s.amplitude * std::cos(s.omega * t + s.phase);
+    case SignalSpec::Kind::square: {
+      const double x = (t - s.delay) / s.period;
+      const double frac = x - std::floor(x);
+      return s.offset + (frac < s.duty ? s.amplitude : -s.amplitude);
+    }
+    case SignalSpec::Kind::noise: {
+      NoiseState& n = noise_[slot++];
+      const long long k = std::max(0LL, static_cast<long long>(std::floor(t / s.hold)));
+      if (k != n.index) {
+        if (k < n.index) {  // going back: replay from the seed
+          n.engine.seed(n.seed);
+          n.index = -1;
+        }
+        const unsigned long long skip = static_cast<unsigned long long>(k - n.index - 1);
+        if (skip > 0) n.engine.discard(skip);
+        const std::uint64_t bits = n.engine();
+        n.index = k;
+        n.value = 2.0 * uniform01(bits) - 1.0;
+      }
+      return s.offset + s.amplitude * n.value;
+    }
+    case SignalSpec::Kind::sum: {
+      double v = 0;
+      for (const auto& term : s.terms) v += eval(term, slot, t);
+      return v;
+    }
+  }
+  return 0.0;
+}
+
+double Signal::next_break_of(const SignalSpec& s, double t) {
+  switch (s.kind) {
+    case SignalSpec::Kind::square:
+      return std::min(next_on_lattice(t, s.delay, s.period, 0.0),
+                      next_on_lattice(t, s.delay, s.period, s.duty * s.period));
+    case SignalSpec::Kind::noise: return next_on_lattice(t, 0.0, s.hold, 0.0);
+    case SignalSpec::Kind::sum: {
+      double b = kInf;
+      for (const auto& term : s.terms) b = std::min(b, next_break_of(term, t));
+      return b;
+    }
+    default: return kInf;
+  }
+}
+
+double Signal::next_break(double t) const { return smooth_ ? kInf : next_break_of(spec_, t); }
+
+SignalSpec parse_signal(const YamlRef& node) {
+  if (node.node.IsScalar()) return SignalSpec::constant(node.as_double());
+  if (!node.node.IsMap()) node.fail("expected a number or a map with 'type' (constant, sin, cos, square, noise, sum)");
+  const std::string type = node.get_string("type");
+  SignalSpec s;
+  auto positive = [&](const std::string& key, double dflt) {
+    const double v = node.get_double(key, dflt);
+    if (!(v > 0)) node.child(key).fail("must be > 0, got " + num(v));
+    return v;
+  };
+  if (type == "constant") {
+    node.check_keys({"type", "value"});
+    s = SignalSpec::constant(node.get_double("value"));
+  } else if (type == "sin" || type == "cos") {
+    node.check_keys({"type", "amplitude", "omega", "phase", "offset"});
+    s.kind = type == "sin" ? SignalSpec::Kind::sine : SignalSpec::Kind::cosine;
+    s.amplitude = node.get_double("amplitude", 1.0);
+    s.omega = node.get_double("omega", 1.0);
+    s.phase = node.get_double("phase", 0.0);
+    s.offset = node.get_double("offset", 0.0);
+  } else if (type == "square") {
+    node.check_keys({"type", "amplitude", "period", "duty", "offset", "delay"});
+    s.kind = SignalSpec::Kind::square;
+    s.amplitude = node.get_double("amplitude", 1.0);
+    s.period = positive("period", 1.0);
+    s.duty = node.get_double("duty", 0.5);
+    if (!(s.duty > 0 && s.duty < 1)) node.child("duty").fail("must be in (0, 1), got " + num(s.duty));
+    s.offset = node.get_double("offset", 0.0);
+    s.delay = node.get_double("delay", 0.0);
+  } else if (type == "noise") {
+    node.check_keys({"type", "amplitude", "offset", "hold", "seed"});
+    s.kind = SignalSpec::Kind::noise;
+    s.amplitude = node.get_double("amplitude", 1.0);
+    s.offset = node.get_double("offset", 0.0);
+    s.hold = positive("hold", 0.01);
+    if (s.hold < 1e-7) node.child("hold").fail("must be ≥ 1e-7 s, got " + num(s.hold));
+    const double seed = node.get_double("seed", 0.0);
+    if (seed < 0 || seed != std::floor(seed) || seed > 9.007199254740992e15)
+      node.child("seed").fail("expected a non-negative integer");
+    s.seed = static_cast<std::uint64_t>(seed);
+  } else if (type == "sum") {
+    node.check_keys({"type", "terms"});
+    s.kind = SignalSpec::Kind::sum;
+    const YamlRef terms = node.child("terms");
+    if (!terms.node.IsSequence() || terms.node.size() == 0) terms.fail("expected a non-empty list of signals");
+    for (std::size_t i = 0; i < terms.node.size(); ++i)
+      s.terms.push_back(parse_signal(YamlRef{terms.node[i], terms.file, terms.path + "[" + std::to_string(i) + "]"}));
+  } else {
+    node.child("type").fail("unknown signal type '" + type + "' (known: constant, sin, cos, square, noise, sum)");
+  }
+  return s;
+}
+
+}  // namespace hosm::app
