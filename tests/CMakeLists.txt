@@ -47,3 +47,10 @@ target_include_directories(hosm_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 if(TARGET hosm_app)
   target_link_libraries(hosm_bench PRIVATE hosm_app)
 endif()
+
+# The library installs as a CMake package: install it into a scratch prefix and build a
+# consumer project against it (tests/consumer), as another project would.
+add_test(NAME controller_package_install
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DBIN=${PROJECT_BINARY_DIR}
+          -DWORK=${CMAKE_CURRENT_BINARY_DIR}/consumer-check -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.cmake)
+set_tests_properties(controller_package_install PROPERTIES LABELS "unit;package" TIMEOUT 300)

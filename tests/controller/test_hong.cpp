@@ -234,3 +234,23 @@ TEST(HongLaw, LyapunovAccurateNearTheSlidingSurfaces) {
     EXPECT_NEAR((h.value(z) - W1) / W2, 1.0, 1e-2 + 10 * d) << d;
   }
 }
+
+// control_batch evaluates lane by lane but must equal control() state by state, zeros and
+// extreme scales (which take the rescaled path) included.
+RC_GTEST_PROP(HongLaw, BatchEqualsOneByOne, ()) {
+  const Case c = *hong_case();
+  const HongLaw h(c.r, c.kappa, c.l);
+  const int n = *rc::gen::inRange(1, 40);
+  std::vector<double> flat;
+  for (int k = 0; k < n; ++k) {
+    auto z = *hosm::testing::state(c.r, -3, 3);
+    if (k % 7 == 3) z[0] = 0.0;
+    if (k % 11 == 5) z.back() *= 1e200;
+    flat.insert(flat.end(), z.begin(), z.end());
+  }
+  std::vector<double> u(static_cast<std::size_t>(n));
+  h.control_batch(flat, u);
+  for (int k = 0; k < n; ++k)
+    RC_ASSERT(u[static_cast<std::size_t>(k)] ==
+              h.control(State(flat.data() + k * c.r, static_cast<std::size_t>(c.r))));
+}

@@ -1,0 +1,120 @@
+// The hosm program's contract for eval/analyze/tune: JSON on stdout with 17 significant
+// digits, and for bad input one line on stderr naming the option, exit code 2, empty stdout.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result run(const std::string& args) {
+  const std::string errfile = ::testing::TempDir() + "hosm_cli_err.txt";
+  const std::string cmd = std::string(HOSM_BINARY) + " " + args + " 2>" + errfile;
+  Result r{};
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
+  const int status = ::pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream e(errfile);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+}  // namespace
+
+TEST(Cli, EvalPrintsJsonWithSeventeenDigits) {
+  const Result r = run("eval --law hong --r 3 --kappa -1/3 --gains 1,3,10 --state 1,0,0 --robust --gamma-m 2 --phibar 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["u"].get<double>(), -5.5);  // (l_r + φ̄)/γ_m
+  EXPECT_NEAR(j["V"].get<double>(), 195.6, 1e-9);
+  const Result r2 = run("eval --law hong --r 2 --kappa 0.25 --gains 1,3 --state 0.3,0.7");
+  const auto u = nlohmann::json::parse(r2.out)["u"].get<double>();
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", u);
+  EXPECT_NE(r2.out.find(buf), std::string::npos) << r2.out;
+}
+
+TEST(Cli, EvalCoversEveryLaw) {
+  for (const char* args : {"--law hm --r 3 --kappa -0.25 --gains 1,3,10 --c 1.5 --state 1,2,3",
+                           "--law levant --r 3 --gains 1,2,5 --state 1,0,0",
+                           "--law linear --r 2 --gains 2,3 --state 1,1",
+                           "--law bounded --r 3 --kappa -0.25 --gains 1,3,10 --state 0.001,0,0 --robust --gamma-m 2 --phibar 1",
+                           "--law fixed-time --r 3 --kappa -0.25 --kappa-far 0.25 --gains 1,3,10 --state 100,0,0"}) {
+    const Result r = run(std::string("eval ") + args);
+    ASSERT_EQ(r.code, 0) << args << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_TRUE(j.contains("u") && j["u"].is_number()) << args;
+  }
+  const auto lin = nlohmann::json::parse(run("eval --law linear --r 2 --gains 2,3 --state 1,1").out);
+  EXPECT_EQ(lin["u"].get<double>(), -5.0);
+}
+
+TEST(Cli, BadInputNamesTheOptionAndExitsTwo) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"eval --law nope --r 3 --gains 1,3,10 --state 1,0,0", "--law"},
+      {"eval --law hong --r 3 --kappa 0.5 --gains 1,3,10 --state 1,0,0", "--kappa"},
+      {"eval --law hm --r 3 --kappa 0.1 --gains 1,3,10 --state 1,0,0", "--kappa"},
+      {"eval --law hong --r 3 --gains 1,3 --state 1,0,0", "--gains"},
+      {"eval --law hong --r 3 --gains 1,3,10 --state 1,0", "--state"},
+      {"eval --law hong --r 3 --gains 1,x,10 --state 1,0,0", "--gains"},
+      {"eval --law hong --r 3 --gains 1,3,10 --state nan,0,0", "--state"},
+      {"eval --law hong --r 3 --kappa abc --gains 1,3,10 --state 1,0,0", "--kappa"},
+      {"eval --law hm --r 3 --kappa -0.2 --c 0.5 --gains 1,3,10 --state 1,0,0", "--c"},
+      {"eval --law hong --r 0 --gains 1 --state 1", "--r"},
+      {"analyze --law hong --r 3 --gains 1,3,10 --samples 5", "--samples"},
+      {"tune --law hong --r 3 --kappa 0.9", "--kappa"},
+  };
+  for (const auto& [args, option] : cases) {
+    const Result r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_TRUE(r.out.empty()) << args << " printed: " << r.out;
+    EXPECT_NE(r.err.find(option), std::string::npos) << args << " said: " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << " said: " << r.err;
+  }
+}
+
+TEST(Cli, AnalyzeReportsThePaperGainsAndTuneFixesThem) {
+  const Result bad = run("analyze --law hong --r 3 --kappa -1/4 --gains 1,3,10 --quiet --samples 4000");
+  ASSERT_EQ(bad.code, 0) << bad.err;
+  const auto jb = nlohmann::json::parse(bad.out);
+  EXPECT_FALSE(jb["laws"][0]["decreasing"].get<bool>());
+  EXPECT_TRUE(jb["bounds"]["settling_time_bound"].is_null());
+  const std::string yaml = ::testing::TempDir() + "tuned.yaml";
+  const Result t = run("tune --law hong --r 3 --kappa -1/3,-1/4 --out " + yaml);
+  ASSERT_EQ(t.code, 0) << t.err;
+  const auto jt = nlohmann::json::parse(t.out);
+  std::string gains;
+  for (const auto& g : jt["gains"]) gains += (gains.empty() ? "" : ",") + std::to_string(g.get<double>());
+  const Result good = run("analyze --law hong --r 3 --kappa -1/4 --gains " + gains + " --quiet --robust --gamma-m 2 --gamma-M 4 --phibar 1");
+  const auto jg = nlohmann::json::parse(good.out);
+  EXPECT_TRUE(jg["laws"][0]["decreasing"].get<bool>());
+  EXPECT_TRUE(jg["laws"][0]["certified"].get<bool>());
+  EXPECT_TRUE(jg["laws"][0]["robust"]["ok"].get<bool>());
+  EXPECT_GT(jg["bounds"]["settling_time_bound"].get<double>(), 0.0);
+  std::ifstream in(yaml);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("gains: ["), std::string::npos);
+}
+
+TEST(Cli, AnalyzeFlagsTheNonSmoothLyapunovFunctionForPositiveKappa) {
+  const Result r = run("analyze --law hong --r 3 --kappa 0.25 --gains 1,2.0053134304177767,180.867097661157 --quiet --samples 4000");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["laws"][0]["C1"].get<bool>());
+  EXPECT_FALSE(j["laws"][0]["certified"].get<bool>());
+}
