@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
   hosm::app::add_eval_command(app);
   hosm::app::add_analyze_command(app);
   hosm::app::add_tune_command(app);
+  hosm::app::add_run_command(app);
+  hosm::app::add_sweep_command(app);
+  hosm::app::add_demo_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
