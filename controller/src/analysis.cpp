@@ -183,8 +183,9 @@ std::optional<std::string> smoothness_failure(const NestedChain& ch) {
   std::ostringstream s;
   for (int i = 2; i <= ch.r; ++i)
     if (ch.m[ix(i)] < 1.0 - 1e-12) {
-      s << "dV/dz is unbounded near the hyperplane z_" << i << " = 0 (exponent m_" << i << " - 1 = "
+      s << "dV/dz_" << i << " is unbounded near the hyperplane z_" << i << " = 0 (exponent m_" << i << " - 1 = "
         << ch.m[ix(i)] - 1.0 << " < 0)";
+      if (i < ch.r) s << "; dV/dt then contains dV/dz_" << i << " z_" << i + 1 << ", unbounded above there";
       return s.str();
     }
   if (ch.r >= 2 && ch.m[1] * ch.q[1] * ch.m[2] < 1.0 - 1e-12) {
@@ -272,6 +273,17 @@ TuneResult tune_gains(int r, const TuneOptions& opt) {
     res.message = "no kappa given";
     return res;
   }
+  // Hong's V^H for κ > 0 (r ≥ 2) has ∂V/∂z_2 ~ |z_2|^{β_1 − 1} with β_1 = 1/(1+κ) < 1, and
+  // V̇ contains ∂V/∂z_2 z_3: it is unbounded above near {z_2 = 0}, so no gains certify it.
+  if (opt.kind == NestedKind::hong && r >= 2)
+    for (double kappa : opt.kappas)
+      if (kappa > 0.0) {
+        std::ostringstream s;
+        s << "kappa = " << kappa << " > 0: V^H is not C1 and dV/dt is unbounded above near z_2 = 0 "
+          << "(dV/dz_2 ~ |z_2|^(1/(1+kappa) - 1) times z_3), so no gains make it decrease on its whole level set";
+        res.message = s.str();
+        return res;
+      }
   std::vector<double> l{opt.l1};
   res.minimal.push_back(opt.l1);
   // Does the order-i chain with gains l (size i) decrease on its unit level set for every κ?
@@ -313,6 +325,20 @@ TuneResult tune_gains(int r, const TuneOptions& opt) {
     return res;
   }
   res.gains = l;
+  // Re-check the final gains on a denser sample than the search used.
+  LevelSetOptions dense = opt.level;
+  dense.samples *= 5;
+  for (double kappa : opt.kappas) {
+    const bool ok = opt.kind == NestedKind::hong
+                        ? [&] { HongLaw law(r, kappa, l); return check_decay({law, law, law.weights(), law.decay_exponent()}, dense).decreasing; }()
+                        : [&] { HongModifiedLaw law(r, kappa, l, opt.c); return check_decay({law, law, law.weights(), law.decay_exponent()}, dense).decreasing; }();
+    if (!ok) {
+      std::ostringstream s;
+      s << "the gains found fail the denser re-check at kappa = " << kappa << "; raise --margin or --samples";
+      res.message = s.str();
+      return res;
+    }
+  }
   res.ok = true;
   res.message = "ok";
   return res;

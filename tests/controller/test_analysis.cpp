@@ -172,3 +172,23 @@ TEST(Analysis, LevelENestsTheSets) {
     if (far.value(z) <= E.exterior) EXPECT_LE(near.value(z), B * (1 + 1e-6)) << z[0] << " " << z[1] << " " << z[2];
   }
 }
+
+// For κ > 0, ∂V^H/∂z_2 ~ |z_2|^{1/(1+κ) − 1}: V̇ = ... + ∂V/∂z_2 z_3 grows without bound as
+// z_2 → 0 on one side, whatever the gains; tune() refuses such κ and says why.
+TEST(Analysis, PositiveKappaLyapunovDerivativeIsUnboundedNearZ2EqualsZero) {
+  const double l[] = {1, 5, 200};
+  const HongLaw h(3, 0.25, l);
+  double prev = 0;
+  for (double e : {1e-4, 1e-8, 1e-12, 1e-16}) {
+    const double z[] = {0.3, e, -1.0};
+    const double vd = vdot_pure(h, h, z);
+    EXPECT_GT(vd, prev * 1.5) << e;  // ~ e^{−0.2}: ×6.3 per four decades
+    prev = std::max(vd, 1.0);
+  }
+  EXPECT_GT(prev, 0.0);
+  TuneOptions t;
+  t.kappas = {0.25};
+  const TuneResult res = tune_gains(3, t);
+  EXPECT_FALSE(res.ok);
+  EXPECT_NE(res.message.find("unbounded"), std::string::npos) << res.message;
+}
