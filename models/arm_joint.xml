@@ -25,7 +25,7 @@
 
   <visual>
     <global offwidth="1280" offheight="960"/>
-    <quality shadowsize="2048"/>
+    <quality shadowsize="1024"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
 
@@ -49,7 +49,7 @@
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.20 0.24 0.28" rgb2="0.16 0.19 0.22"
              width="256" height="256"/>
-    <material name="grid" texture="grid" texrepeat="6 6" reflectance="0.1"/>
+    <material name="grid" texture="grid" texrepeat="6 6"/>  <!-- no reflectance: a mirror pass renders the scene twice -->
   </asset>
 
   <worldbody>

@@ -35,7 +35,7 @@
 
   <visual>
     <global offwidth="1280" offheight="960"/>
-    <quality shadowsize="2048"/>
+    <quality shadowsize="1024"/>
     <headlight ambient="0.35 0.35 0.35" diffuse="0.5 0.5 0.5"/>
   </visual>
 
@@ -54,15 +54,15 @@
   <asset>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.20 0.24 0.28" rgb2="0.16 0.19 0.22"
              width="256" height="256"/>
-    <material name="grid" texture="grid" texrepeat="8 8" reflectance="0.1"/>
+    <material name="grid" texture="grid" texrepeat="8 8"/>  <!-- no reflectance: a mirror pass renders the scene twice -->
   </asset>
 
   <worldbody>
     <light name="key" pos="0.5 -1.5 2.0" dir="-0.2 0.6 -0.8" diffuse="0.7 0.7 0.7"/>
     <geom name="floor" type="plane" size="2 2 0.05" pos="0 0 -0.08" material="grid"
           contype="0" conaffinity="0"/>
-    <!-- Fixed camera framing the rail from x = −1.2 to 1.2 and the reference marker. -->
-    <camera name="front" mode="fixed" pos="0 -2.6 0.55" xyaxes="1 0 0 0 0.2 1"/>
+    <!-- Fixed camera framing x ∈ [−0.4, 0.9]: the start, the reference marker and overshoot. -->
+    <camera name="front" mode="fixed" pos="0.25 -1.45 0.3" xyaxes="1 0 0 0 0.1 1"/>
     <!-- The rail. Visual only: the slide joint is the rail, no contacts are simulated. -->
     <geom name="rail" type="box" size="1.3 0.02 0.015" pos="0 0 -0.06" rgba="0.55 0.55 0.6 1"
           contype="0" conaffinity="0"/>

@@ -26,7 +26,7 @@ struct PanelRects {
 };
 
 PanelRects layout_panel(int x0, int width, int height) {
-  const int plots = height * 36 / 100;
+  const int plots = height * (width >= 480 ? 36 : 46) / 100;
   PanelRects r{};
   r.scene = {x0, plots, width, height - plots};
   if (width >= 480) {  // wide: plots side by side
@@ -39,10 +39,10 @@ PanelRects layout_panel(int x0, int width, int height) {
   return r;
 }
 
-void style_figure(mjvFigure& f, const char* title, double duration) {
+void style_figure(mjvFigure& f, const char* title, double duration, bool narrow) {
   mjv_defaultFigure(&f);
   std::snprintf(f.title, sizeof f.title, "%s", title);
-  std::snprintf(f.xlabel, sizeof f.xlabel, "%s", "t [s]");
+  if (!narrow) std::snprintf(f.xlabel, sizeof f.xlabel, "%s", "t [s]");
   f.flg_extend = 0;
   f.flg_legend = 1;
   f.flg_ticklabel[0] = 1;
@@ -53,14 +53,14 @@ void style_figure(mjvFigure& f, const char* title, double duration) {
   f.range[0][1] = static_cast<float>(duration);
   f.figurergba[3] = 0.9f;
   f.legendrgba[3] = 0.5f;
-  std::snprintf(f.xformat, sizeof f.xformat, "%s", "%.0f");
+  std::snprintf(f.xformat, sizeof f.xformat, "%s", duration < 10 ? "%.1f" : "%.0f");
   std::snprintf(f.yformat, sizeof f.yformat, "%s", "%.2g");
 }
 
 // The scene, camera and plots of one panel; a scratch mjData holds the replayed pose.
 class PanelView {
  public:
-  PanelView(const VideoPanel& p) : p_(p), d_(mj_makeData(p.model)) {
+  PanelView(const VideoPanel& p, bool narrow) : p_(p), d_(mj_makeData(p.model)) {
     mjv_defaultScene(&scn_);
     mjv_makeScene(p.model, &scn_, 2000);
     mjv_defaultOption(&opt_);
@@ -73,10 +73,14 @@ class PanelView {
     place_reference();
     fig_z_ = std::make_unique<mjvFigure>();  // ~800 KB each: never on the stack
     fig_u_ = std::make_unique<mjvFigure>();
-    style_figure(*fig_z_, "log10 |z_i|", p.duration);
+    style_figure(*fig_z_, "log10 |z_i|", p.duration, narrow);
     fig_z_->range[1][0] = -6.0f;
     fig_z_->range[1][1] = 1.0f;
-    style_figure(*fig_u_, "u", p.duration);
+    style_figure(*fig_u_, "u", p.duration, narrow);
+    // A fixed, symmetric y range from the whole run: the axis does not jump between frames.
+    const float umax = static_cast<float>(std::max(1e-9, 1.1 * max_abs_u(*p.trajectory)));
+    fig_u_->range[1][0] = -umax;
+    fig_u_->range[1][1] = umax;
     const int r = p.layout.order;
     static const float colors[4][3] = {{0.95f, 0.35f, 0.25f}, {0.3f, 0.75f, 0.95f}, {0.95f, 0.85f, 0.3f}, {0.6f, 0.6f, 0.6f}};
     for (int i = 0; i < r; ++i) {
@@ -192,11 +196,13 @@ class PanelView {
 };
 
 // mjr_makeContext's offscreen buffer is sized from the model's visual settings: a copy of the
-// model asks for exactly the frame size.
+// model asks for exactly the frame size. No multisampling: on the software rasteriser 4×
+// MSAA costs about as much as everything else of the frame together.
 ModelPtr model_for_size(const mjModel* m, int width, int height) {
   ModelPtr copy = copy_model(m);
   copy->vis.global.offwidth = width;
   copy->vis.global.offheight = height;
+  copy->vis.quality.offsamples = 0;
   return copy;
 }
 
@@ -291,7 +297,8 @@ VideoReport render_video(const std::vector<VideoPanel>& panels, const VideoSetti
   if (con.currentBuffer != mjFB_OFFSCREEN) throw std::runtime_error("MuJoCo: the offscreen framebuffer is not available");
 
   std::vector<std::unique_ptr<PanelView>> views;
-  for (const auto& p : panels) views.push_back(std::make_unique<PanelView>(p));
+  const int pw = W / static_cast<int>(panels.size());
+  for (const auto& p : panels) views.push_back(std::make_unique<PanelView>(p, pw < 480));
 
   std::size_t nframes = 0;
   for (const auto& p : panels) nframes = std::max(nframes, p.frames->size());
@@ -299,7 +306,6 @@ VideoReport render_video(const std::vector<VideoPanel>& panels, const VideoSetti
   rep.codec = enc.codec_name();
   FramesDir frames(st.frames_dir);
   std::vector<unsigned char> rgb(static_cast<std::size_t>(W) * H * 3);
-  const int pw = W / static_cast<int>(panels.size());
   Progress progress(st.progress, static_cast<long>(nframes));
 
   for (std::size_t k = 0; k < nframes; ++k) {

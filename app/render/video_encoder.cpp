@@ -83,6 +83,9 @@ VideoEncoder::VideoEncoder(const std::filesystem::path& path, int width, int hei
   s.height = height;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
 
+  // libx264 prints its settings and statistics at the default level; keep stderr for errors
+  // and our own progress line.
+  if (av_log_get_level() == AV_LOG_INFO) av_log_set_level(AV_LOG_ERROR);
   // Debian's libavcodec is built with libx264, which is what AV_CODEC_ID_H264 resolves to.
   const AVCodec* enc = avcodec_find_encoder(AV_CODEC_ID_H264);
   if (enc == nullptr) throw std::runtime_error("video: no H.264 encoder in this libavcodec");

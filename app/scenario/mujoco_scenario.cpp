@@ -166,7 +166,9 @@ std::filesystem::path resolve_model_path(const std::string& model, const std::st
 
 MujocoScenario parse_mujoco_scenario(const YamlRef& root) {
   if (!root.node.IsMap()) root.fail("a scenario file is a map with keys name, plant, law, sim");
-  root.check_keys({"name", "description", "paper", "plant", "law", "compare_with", "sim", "video", "plots"});
+  // laws, compare, expect: read by `hosm compare` / `hosm check` (app/compare/compare_scenario.hpp).
+  root.check_keys({"name", "description", "paper", "plant", "law", "compare_with", "sim", "video", "plots", "laws",
+                   "compare", "expect"});
   MujocoScenario sc;
   sc.file = root.file;
   sc.name = scenario_name(root);
@@ -213,7 +215,8 @@ MujocoScenario parse_mujoco_scenario(const YamlRef& root) {
     plant.child("initial").fail("the initial |s| is beyond limits.position");
 
   const int r = sc.layout.order;
-  sc.law = parse_one_law(root.child("law"), r, sc.law_where);
+  if (root.has("law") || !root.has("laws")) sc.law = parse_one_law(root.child("law"), r, sc.law_where);
+  else sc.law_where = root.child("laws").where() + " (a scenario with 'laws:' runs with `hosm compare` or `hosm check`)";
   if (auto c = root.maybe("compare_with")) sc.compare = parse_one_law(*c, r, sc.compare_where);
   parse_sim(root, sc);
   parse_video(root, sc);
