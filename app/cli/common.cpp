@@ -24,7 +24,7 @@ void add_law_options(CLI::App& cmd, LawOptions& o, bool allow_switched) {
   }
   cmd.add_flag("--robust", o.robust, "apply Theorem 4: u = P(ω + Q φ̄ sign ω)/γ_m");
   cmd.add_option("--gamma-m", o.gamma_m, "lower bound γ_m of the input gain")->capture_default_str();
-  cmd.add_option("--gamma-M", o.gamma_M, "upper bound γ_M of the input gain")->capture_default_str();
+  cmd.add_option("--gamma-M", o.gamma_M, "upper bound γ_M of the input gain (default: γ_m; Theorem 4's u does not use it)");
   cmd.add_option("--phibar", o.phibar, "bound φ̄ on the drift")->capture_default_str();
   cmd.add_option("--P", o.P, "Theorem 4's P >= 1")->capture_default_str();
   cmd.add_option("--Q", o.Q, "Theorem 4's Q >= 1")->capture_default_str();
@@ -69,7 +69,7 @@ LawSpec to_spec(const LawOptions& o) {
   s.inner = o.inner;
   if (o.level > 0.0) s.level = o.level;
   s.robust = o.robust;
-  s.bounds = {o.gamma_m, o.gamma_M, o.phibar};
+  s.bounds = {o.gamma_m, o.gamma_M == 0.0 ? o.gamma_m : o.gamma_M, o.phibar};
   s.P = o.P;
   s.Q = o.Q;
   s.tau = o.tau;

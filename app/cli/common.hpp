@@ -26,7 +26,7 @@ struct LawOptions {
   std::string inner = "hm";
   double level = 0.0;  // 0 = compute
   bool robust = false;
-  double gamma_m = 1.0, gamma_M = 1.0, phibar = 0.0, P = 1.0, Q = 1.0, tau = 1.0;
+  double gamma_m = 1.0, gamma_M = 0.0 /* 0: same as gamma_m */, phibar = 0.0, P = 1.0, Q = 1.0, tau = 1.0;
 };
 
 /// Adds --law --r --kappa --kappa-far --gains --c --inner --level --robust --gamma-m
