@@ -1,6 +1,7 @@
 #include "scenario/mujoco_scenario.hpp"
 
 #include <cctype>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -103,7 +104,7 @@ std::string scenario_name(const YamlRef& root) {
 void parse_sim(const YamlRef& root, MujocoScenario& sc) {
   const auto sim = root.maybe("sim");
   if (!sim) return;
-  sim->check_keys({"duration", "control_period", "timestep", "threshold"});
+  sim->check_keys({"duration", "control_period", "timestep", "threshold", "record_period"});
   auto& s = sc.sim;
   s.duration = positive(*sim, "duration", s.duration);
   s.control_period = positive(*sim, "control_period", s.control_period);
@@ -116,6 +117,9 @@ void parse_sim(const YamlRef& root, MujocoScenario& sc) {
   if (std::fabs(steps - std::round(steps)) > 1e-6 * steps || std::round(steps) < 1)
     sim->child("control_period").fail("must be a multiple of the physics timestep " + num(h) + " s");
   if (s.duration > 600) sim->child("duration").fail("at most 600 s");
+  // Recorded samples are every n-th control update; the default keeps the CSV at 1 kHz.
+  s.record_period = std::max(s.control_period, sim->has("record_period") ? positive(*sim, "record_period", std::nullopt)
+                                                                          : s.record_period);
 }
 
 void parse_video(const YamlRef& root, MujocoScenario& sc) {

@@ -18,7 +18,7 @@
 //     bounds: {gamma_m: .., gamma_M: .., phibar: ..}   # optional: else derived from the ranges
 //   law: {...}                           # parse_law (laws/law_yaml.hpp), the bounds come from here
 //   compare_with: {...}                  # optional second law, same plant draw, side by side
-//   sim: {duration: 6, control_period: 1e-3, timestep: 1e-3, threshold: 1e-3}
+//   sim: {duration: 6, control_period: 1e-3, timestep: 1e-3, threshold: 1e-3, record_period: 1e-3}
 //   video: {enabled: true, width: 640, height: 480, fps: 30, frames: false}
 //   plots: false                         # PNG plots of |s| and u with gnuplot
 //
@@ -39,6 +39,7 @@ struct MujocoSimSpec {
   double control_period = 1e-3;
   double timestep = 0;  // 0: the model's
   double threshold = 1e-3;
+  double record_period = 1e-3;  // trajectory.csv resolution (a multiple of control_period)
 };
 
 struct VideoSpec {

@@ -60,6 +60,7 @@ ControlledRun::ControlledRun(const mjModel* m, mjData* d, const PlantLayout& lay
     throw std::invalid_argument("the law is for r = " + std::to_string(cfg_.law->order()) + " but the plant has r = " +
                                 std::to_string(lay_.order));
   if (!(cfg_.period > 0)) throw std::invalid_argument("control period must be positive");
+  if (cfg_.record_every < 1) throw std::invalid_argument("record_every must be >= 1");
   install_control_callback();
   install_mujoco_handlers();
   traj_.r = lay_.order;
@@ -68,7 +69,7 @@ ControlledRun::ControlledRun(const mjModel* m, mjData* d, const PlantLayout& lay
 }
 
 void ControlledRun::reserve(double duration) {
-  traj_.samples.reserve(static_cast<std::size_t>(duration / cfg_.period) + 2);
+  traj_.samples.reserve(static_cast<std::size_t>(duration / cfg_.period) / static_cast<std::size_t>(cfg_.record_every) + 2);
 }
 
 void ControlledRun::read_z(const mjData* d, double* z) const noexcept {
@@ -96,15 +97,17 @@ void ControlledRun::on_control(mjData* d) noexcept {
     read_z(d, z);
     const State zs(z, static_cast<std::size_t>(lay_.order));
     u_ = cfg_.law->control(zs);
-    ++evaluations_;
     while (static_cast<double>(next_k_) * period <= d->time + 1e-9 * period) ++next_k_;
-    Sample s;
-    s.t = d->time;
-    s.z.assign(z, z + lay_.order);
-    s.u = u_;
-    s.V = cfg_.lyapunov != nullptr ? cfg_.lyapunov->value(zs) : NAN;
-    s.active = cfg_.switched ? cfg_.law->active_branch(zs) : 0;
-    traj_.samples.push_back(std::move(s));
+    // V and the active branch cost as much as the law itself: only for recorded samples.
+    if (evaluations_++ % cfg_.record_every == 0) {
+      Sample s;
+      s.t = d->time;
+      s.z.assign(z, z + lay_.order);
+      s.u = u_;
+      s.V = cfg_.lyapunov != nullptr ? cfg_.lyapunov->value(zs) : NAN;
+      s.active = cfg_.switched ? cfg_.law->active_branch(zs) : 0;
+      traj_.samples.push_back(std::move(s));
+    }
     for (int i = 0; i < lay_.order; ++i) {
       if (!std::isfinite(z[i])) {
         fail("non-finite state z" + std::to_string(i + 1));

@@ -27,6 +27,7 @@ struct ControlConfig {
   const Lyapunov* lyapunov = nullptr;  // optional: recorded as V
   bool switched = false;               // record the active branch
   double period = 1e-3;                // control period [s]
+  int record_every = 1;                // record one sample (with V and the branch) every n updates
   double reference = 0;                // q_ref (rad or m)
   InputDisturbance disturbance{};
   StateLimits limits{};

@@ -1,5 +1,6 @@
 #include "sim/mujoco_run.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -246,6 +247,7 @@ PlantRunSetup run_setup(const PreparedScenario& p, std::size_t i, bool with_fram
   s.control.lyapunov = law.built.lyapunov.get();
   s.control.switched = is_switched(law.spec);
   s.control.period = p.sc.sim.control_period;
+  s.control.record_every = std::max(1, static_cast<int>(std::lround(p.sc.sim.record_period / p.sc.sim.control_period)));
   s.control.reference = p.sc.reference;
   s.control.disturbance = p.sc.disturbance;
   s.control.limits = p.sc.limits;
@@ -299,6 +301,7 @@ int run_mujoco_scenario(const YamlRef& root, const MujocoRunOptions& opt) {
   summary["threshold"] = sc.sim.threshold;
   summary["settling_criterion"] = "last entry into |s| < threshold after which it stays there until the end";
   summary["control_period"] = sc.sim.control_period;
+  summary["record_period"] = sc.sim.control_period * run_setup(p, 0, false).control.record_every;
   summary["timestep"] = p.plant->opt.timestep;
   summary["duration"] = sc.sim.duration;
   json plant;

@@ -3,11 +3,16 @@
 // throughput at 640×480. `make bench` runs these with five repetitions (medians reported).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <string>
+#include <ctime>
 #include <unistd.h>
+#include <vector>
 
+#include "hosm/law.hpp"
 #include "render/plant_video.hpp"
 #include "scenario/mujoco_scenario.hpp"
 #include "sim/mujoco_control.hpp"
@@ -26,41 +31,78 @@ double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Each iteration times kSteps bare steps (no control callback at all) and kSteps steps of a
-// ControlledRun with the law sampled at every step (control period = timestep, the worst
-// case), each from the scenario's initial state. Counters: ns per step of each, and
+// A PD law of our own: what the dispatch, sensors, hold and recording cost by themselves.
+class TrivialPd final : public hosm::Law {
+ public:
+  explicit TrivialPd(int r) : r_(r) {}
+  [[nodiscard]] int order() const noexcept override { return r_; }
+  [[nodiscard]] double control(hosm::State z) const noexcept override {
+    double u = 0;
+    for (int i = 0; i < r_; ++i) u -= (i + 1.0) * z[static_cast<std::size_t>(i)];
+    return u;
+  }
+  [[nodiscard]] std::string describe() const override { return "trivial"; }
+
+ private:
+  int r_;
+};
+
+// Thread CPU time: the machine is shared, and wall time would count other processes.
+double thread_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Each iteration runs kSteps steps of a ControlledRun with the law sampled every `every`
+// physics steps (1 = every step, the worst case; trajectory samples at 1 kHz as in the
+// scenarios), remembering the ctrl of every step, then replays exactly those ctrl values
+// with mj_step and no callback at all: the same states, contacts and solver work, so the
+// difference is the callback + sensors + law + recording. Counters: ns per step of each and
 // overhead = controlled / bare − 1.
-void closed_loop_overhead(benchmark::State& state, const char* scenario) {
+void closed_loop_overhead(benchmark::State& state, const char* scenario, bool trivial_law, int every) {
   PreparedScenario p = prepared(scenario);
   PlantRunSetup setup = run_setup(p, 0, false);
-  setup.control.period = p.plant->opt.timestep;
+  const TrivialPd trivial(p.sc.layout.order);
+  if (trivial_law) {
+    setup.control.law = &trivial;
+    setup.control.lyapunov = nullptr;
+    setup.control.switched = false;
+  }
+  setup.control.period = every * p.plant->opt.timestep;
+  setup.control.record_every = std::max(1, static_cast<int>(std::lround(1e-3 / setup.control.period)));
   const int kSteps = 4000;
   const mjModel* m = p.plant.get();
+  const double h = m->opt.timestep;
   install_control_callback();
+  std::vector<double> ctrl(kSteps);
   double bare = 0, controlled = 0;
   long steps = 0;
   for (auto _ : state) {
     DataPtr d(mj_makeData(m));
     d->qpos[setup.layout.qpos_adr] = setup.initial_position;
-    auto* saved = mjcb_control;
-    mjcb_control = nullptr;  // truly bare
-    auto t0 = std::chrono::steady_clock::now();
+    ControlledRun run(m, d.get(), setup.layout, setup.control);
+    run.reserve(kSteps * h);
+    run.start();
+    double t0 = thread_seconds();
     for (int k = 0; k < kSteps; ++k) {
-      d->ctrl[0] = 0.1;
-      mj_step(m, d.get());
+      run.step_until((k + 1) * h);
+      ctrl[static_cast<std::size_t>(k)] = d->ctrl[0];
     }
-    bare += seconds(t0);
-    mjcb_control = saved;
+    controlled += thread_seconds() - t0;
 
     DataPtr d2(mj_makeData(m));
     d2->qpos[setup.layout.qpos_adr] = setup.initial_position;
-    ControlledRun run(m, d2.get(), setup.layout, setup.control);
-    run.reserve(kSteps * m->opt.timestep);
-    run.start();
-    t0 = std::chrono::steady_clock::now();
-    run.step_until(kSteps * m->opt.timestep);
-    controlled += seconds(t0);
-    benchmark::DoNotOptimize(run.held_u());
+    auto* saved = mjcb_control;
+    mjcb_control = nullptr;  // truly bare
+    t0 = thread_seconds();
+    for (int k = 0; k < kSteps; ++k) {
+      d2->ctrl[0] = ctrl[static_cast<std::size_t>(k)];
+      mj_step(m, d2.get());
+    }
+    bare += thread_seconds() - t0;
+    mjcb_control = saved;
+    benchmark::DoNotOptimize(d2->qpos[0]);
     steps += kSteps;
   }
   state.counters["bare_ns_per_step"] = 1e9 * bare / static_cast<double>(steps);
@@ -68,10 +110,26 @@ void closed_loop_overhead(benchmark::State& state, const char* scenario) {
   state.counters["overhead_ratio"] = controlled / bare - 1.0;
 }
 
-void BM_ArmClosedLoopOverhead(benchmark::State& s) { closed_loop_overhead(s, "arm-fixed-time.yaml"); }
-void BM_CartClosedLoopOverhead(benchmark::State& s) { closed_loop_overhead(s, "cart-fixed-time.yaml"); }
-BENCHMARK(BM_ArmClosedLoopOverhead)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_CartClosedLoopOverhead)->Unit(benchmark::kMillisecond);
+void BM_ArmDispatchOverhead_TrivialLawEveryStep(benchmark::State& s) {
+  closed_loop_overhead(s, "arm-fixed-time.yaml", true, 1);
+}
+void BM_CartDispatchOverhead_TrivialLawEveryStep(benchmark::State& s) {
+  closed_loop_overhead(s, "cart-fixed-time.yaml", true, 1);
+}
+void BM_ArmClosedLoopOverhead_FixedTimeEveryStep(benchmark::State& s) {
+  closed_loop_overhead(s, "arm-fixed-time.yaml", false, 1);
+}
+void BM_CartClosedLoopOverhead_FixedTimeEveryStep(benchmark::State& s) {
+  closed_loop_overhead(s, "cart-fixed-time.yaml", false, 1);
+}
+void BM_CartClosedLoopOverhead_FixedTimeEvery4Steps(benchmark::State& s) {
+  closed_loop_overhead(s, "cart-fixed-time.yaml", false, 4);
+}
+BENCHMARK(BM_ArmDispatchOverhead_TrivialLawEveryStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CartDispatchOverhead_TrivialLawEveryStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmClosedLoopOverhead_FixedTimeEveryStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CartClosedLoopOverhead_FixedTimeEveryStep)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CartClosedLoopOverhead_FixedTimeEvery4Steps)->Unit(benchmark::kMillisecond);
 
 // Renders and encodes 2 s of video at 640×480, 30 fps (60 frames) per iteration: one panel
 // (cart-fixed-time) or the demo's two side-by-side panels. Counter: video frames per second.
