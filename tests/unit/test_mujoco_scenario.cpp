@@ -176,3 +176,18 @@ TEST(MujocoScenario, DivergingRunSaysSoInTheSummary) {
   EXPECT_FALSE(fs::exists(out / "video.mp4"));
   fs::remove_all(f.parent_path());
 }
+
+TEST(MujocoScenario, ExplicitBoundsAreUsedAndCheckedAgainstTheDraw) {
+  // Bounds far too small for this arm: the law is built with them, and the report says the
+  // drawn plant is outside.
+  const std::string text =
+      replace(replace(kGood, "  limits: {velocity: 20}", "  limits: {velocity: 20}\n  bounds: {gamma_m: 1, gamma_M: 2, phibar: 0.5}"),
+              "robust: false", "robust: true");
+  const fs::path f = write_scenario("explicit", replace(text, "type: pd\n  gains: [6, 0.5]", "type: hong\n  kappa: -1/4\n  gains: [1, 2]"));
+  const PreparedScenario p = prepare_mujoco_scenario(parse_mujoco_scenario(load_yaml_file(f.string())));
+  EXPECT_EQ(p.bounds_source, "explicit");
+  EXPECT_EQ(p.bounds.gamma_m, 1.0);
+  EXPECT_EQ(p.laws[0].spec.bounds.phibar, 0.5);
+  EXPECT_FALSE(p.inside_bounds);
+  fs::remove_all(f.parent_path());
+}
