@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   hosm::app::add_run_command(app);
   hosm::app::add_sweep_command(app);
   hosm::app::add_demo_command(app);
+  hosm::app::add_compare_command(app);
+  hosm::app::add_check_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

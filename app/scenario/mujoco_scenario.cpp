@@ -170,7 +170,7 @@ std::filesystem::path resolve_model_path(const std::string& model, const std::st
 
 MujocoScenario parse_mujoco_scenario(const YamlRef& root) {
   if (!root.node.IsMap()) root.fail("a scenario file is a map with keys name, plant, law, sim");
-  // laws, compare, expect: read by `hosm compare` / `hosm check` (app/compare/compare_scenario.hpp).
+  // laws, compare, expect: read by `hosm compare` / `hosm check` (app/compare/compare.hpp).
   root.check_keys({"name", "description", "paper", "plant", "law", "compare_with", "sim", "video", "plots", "laws",
                    "compare", "expect"});
   MujocoScenario sc;

@@ -160,27 +160,69 @@ void NestedChain::stages(State z, std::span<double> w, std::span<double> v) cons
   }
 }
 
-double NestedChain::lyapunov_direct(const double* z) const noexcept {
-  double V = 0.0, vprev = 0.0;
-  for (int i = 1; i <= r; ++i) {
-    const double zi = z[ix(i - 1)];
-    const double mi = m[ix(i)];
-    const double Wi = integral_W(zi, vprev, mi);  // W_i (remark after Theorem 2; eq. f_W)
-    V += delta[ix(i)] == 1.0 ? Wi : std::pow(Wi, delta[ix(i)]);  // V̄ = Σ W_i^{δ_i} (Theorem 3)
-    const double wi = sig(zi, mi) - sig(vprev, mi);
-    vprev = -l[ix(i)] * sig(wi, q[ix(i)]);
+double NestedChain::evaluate_direct(const double* z, double* u) const noexcept {
+  double V = 0.0;
+  if (linear) {  // κ = 0: W_i = (z_i − v_{i−1})²/2 and v_i = −l_i (z_i − v_{i−1}), exactly
+    double v = 0.0;
+    for (int i = 1; i <= r; ++i) {
+      const double d = z[ix(i - 1)] - v;
+      V += 0.5 * d * d;
+      v = -l[ix(i)] * d;
+    }
+    if (u) *u = v;
+    return V;
   }
+  // The stages of control_direct, plus W_i = ∫_{v_{i−1}}^{z_i} (⌊s⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}) ds
+  // from the same powers: |z|^{m+1} = |z||A| and |v|^{m+1} = |v||B| cost nothing more.
+  double sv = 0.0, lv = 0.0;  // sign and log|v_{i−1}| (sv = 0: v_{i−1} = 0)
+  for (int i = 1; i <= r; ++i) {
+    const double zi = z[ix(i - 1)], mi = m[ix(i)], n = mi + 1.0;
+    const double az = std::fabs(zi);
+    const double aA = zi == 0.0 ? 0.0 : std::exp(mi * std::log(az));  // |A| = |z_i|^{m_i}
+    double av = 0.0, aB = 0.0;                                          // |v_{i−1}|, |B| = |v_{i−1}|^{m_i}
+    if (sv != 0.0) {
+      av = std::exp(lv);
+      aB = std::exp(mi * lv);
+    }
+    const double A = std::copysign(aA, zi), B = sv * aB, v = sv * av;
+    double W;  // eq. f_W, accurate near z_i = v_{i−1} through the series in x = (z − v)/v
+    if (sv == 0.0) {
+      W = az * aA / n;
+    } else if (zi == v) {
+      W = 0.0;
+    } else {
+      const double x = (zi - v) / v;
+      W = std::fabs(x) < 0.1 ? av * aB * std::max(0.0, w_series(x, n))
+                             : std::max(0.0, (az * aA - av * aB) / n - B * (zi - v));
+    }
+    V += delta[ix(i)] == 1.0 ? W : (W > 0.0 ? std::exp(delta[ix(i)] * std::log(W)) : 0.0);  // Σ W_i^{δ_i}
+    if (i == 1) {  // as in control_direct, so that u is bit-identical to control()
+      sv = -sign0(zi);
+      if (sv != 0.0) lv = log_l[1] + q[1] * (mi * std::log(az));
+      continue;
+    }
+    const double w = A - B;
+    sv = -sign0(w);
+    if (sv != 0.0) lv = log_l[ix(i)] + q[ix(i)] * std::log(std::fabs(w));
+  }
+  if (u) *u = sv == 0.0 ? 0.0 : (bounded ? sv * l[ix(r)] : sv * std::exp(lv));
   return V;
 }
 
-double NestedChain::lyapunov(State z) const noexcept {
+double NestedChain::evaluate(State z, double* u) const noexcept {
   bool zero = false;
   const int k = size_log2(z, zero);
-  if (zero) return 0.0;
-  if (k >= -safe_log2 && k <= safe_log2) return lyapunov_direct(z.data());
+  if (zero) {
+    if (u) *u = 0.0;
+    return 0.0;
+  }
+  if (k >= -safe_log2 && k <= safe_log2) return evaluate_direct(z.data(), u);
+  // Homogeneity: V(z) = ρ^{deg V} V(ζ_{1/ρ} z), ω(z) = ρ^{deg u} ω(ζ_{1/ρ} z), ρ = 2^k.
   std::array<double, kMaxOrder> y{};
   for (int i = 1; i <= r; ++i) y[ix(i - 1)] = scale_pow2(z[ix(i - 1)], -k * weights.p(i));
-  return scale_pow2(lyapunov_direct(y.data()), k * degree_v);
+  const double V = evaluate_direct(y.data(), u);
+  if (u) *u = scale_pow2(*u, k * degree_u);
+  return scale_pow2(V, k * degree_v);
 }
 
 void NestedChain::gradient(State z, std::span<double> grad) const noexcept {

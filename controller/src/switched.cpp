@@ -20,6 +20,12 @@ int SwitchedLaw::active_branch(State z) const noexcept { return switching_->valu
 
 double SwitchedLaw::control(State z) const noexcept {
   // U(z) = outer(z) if V(z) > level, inner(z) if V(z) ≤ level (Theorems of §4.1 and §4.2).
+  // When V is the inner law's own Lyapunov function both come from one pass.
+  if (switching_->paired_law() == inner_.get()) {
+    double u = 0.0;
+    const double V = switching_->value_with_control(z, &u);
+    return V <= level_ ? u : outer_->control(z);
+  }
   return active_branch(z) == 1 ? inner_->control(z) : outer_->control(z);
 }
 

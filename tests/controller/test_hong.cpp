@@ -254,3 +254,17 @@ RC_GTEST_PROP(HongLaw, BatchEqualsOneByOne, ()) {
     RC_ASSERT(u[static_cast<std::size_t>(k)] ==
               h.control(State(flat.data() + k * c.r, static_cast<std::size_t>(c.r))));
 }
+
+// One pass for V and u (used by the switched laws) gives the same u as control() and the
+// same V as value() computed alone.
+RC_GTEST_PROP(HongModifiedLaw, FusedEvaluationMatches, ()) {
+  const Case c = *hong_case(true);
+  const HongModifiedLaw h(c.r, c.kappa, c.l, 1.3);
+  double u = 0.0;
+  const double V = h.value_with_control(c.z, &u);
+  RC_ASSERT(u == h.control(c.z));
+  RC_ASSERT(V == h.value(c.z));
+  double V_ref = 0;
+  (void)reference::hm(c.z, c.kappa, c.l, 1.3, &V_ref);
+  RC_ASSERT(close(V, V_ref, 1e-7, 1e-200));
+}

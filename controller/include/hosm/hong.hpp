@@ -39,7 +39,9 @@ struct NestedChain {
   /// that independent evaluations overlap; identical results to control() state by state.
   void control_batch(std::span<const double> z, std::span<double> u) const noexcept;
   /// V(z) (finite for every finite z).
-  [[nodiscard]] double lyapunov(State z) const noexcept;
+  [[nodiscard]] double lyapunov(State z) const noexcept { return evaluate(z, nullptr); }
+  /// V(z), and u = v_r into *u when u is not null, from one pass through the stages.
+  [[nodiscard]] double evaluate(State z, double* u) const noexcept;
   /// ∇V(z) by a reverse pass through the stages (exact derivatives; ±inf where V is not C¹).
   void gradient(State z, std::span<double> grad) const noexcept;
   /// w_i, v_i for i = 1..r, computed straightforwardly (used by tests and the analysis).
@@ -49,7 +51,7 @@ struct NestedChain {
 
  private:
   [[nodiscard]] double control_direct(const double* z) const noexcept;
-  [[nodiscard]] double lyapunov_direct(const double* z) const noexcept;
+  [[nodiscard]] double evaluate_direct(const double* z, double* u) const noexcept;
   [[nodiscard]] int size_log2(State z, bool& all_zero) const noexcept;
 };
 
@@ -67,6 +69,8 @@ class HongLaw final : public Law, public Lyapunov {
   }
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
+  [[nodiscard]] double value_with_control(State z, double* u) const noexcept override { return chain_.evaluate(z, u); }
+  [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
   void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
   /// deg V^H = 2 + κ; V̇ ≤ −C V^{(2+2κ)/(2+κ)} (Theorem 2).
   [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }
@@ -96,6 +100,8 @@ class HongModifiedLaw final : public Law, public Lyapunov {
   }
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
+  [[nodiscard]] double value_with_control(State z, double* u) const noexcept override { return chain_.evaluate(z, u); }
+  [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
   void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
   /// deg V̄ = c + 1; V̇ ≤ −C V̄^{(c+1+κ)/(c+1)} (Theorem 3).
   [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }

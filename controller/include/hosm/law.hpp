@@ -44,6 +44,14 @@ class Lyapunov {
   virtual ~Lyapunov() = default;
   [[nodiscard]] virtual int order() const noexcept = 0;
   [[nodiscard]] virtual double value(State z) const noexcept = 0;
+  /// The law this function is the Lyapunov function of, when one object is both (then
+  /// value_with_control computes V and that law's control in one pass); null otherwise.
+  [[nodiscard]] virtual const Law* paired_law() const noexcept { return nullptr; }
+  /// V(z), and the paired law's control into *u when u is not null and a law is paired.
+  [[nodiscard]] virtual double value_with_control(State z, double* u) const noexcept {
+    if (u && paired_law()) *u = paired_law()->control(z);
+    return value(z);
+  }
   /// ∇V(z) into grad (grad.size() == order()).
   virtual void gradient(State z, std::span<double> grad) const noexcept = 0;
   /// Homogeneity degree of V with respect to the law's dilation (0 if not homogeneous).
