@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   hosm::app::add_tune_command(app);
   hosm::app::add_run_command(app);
   hosm::app::add_sweep_command(app);
+  hosm::app::add_certify_command(app);
   hosm::app::add_demo_command(app);
   hosm::app::add_compare_command(app);
   hosm::app::add_check_command(app);

@@ -13,4 +13,6 @@ void add_demo_command(CLI::App& app);     // sim/mujoco_demo.cpp
 void add_compare_command(CLI::App&);      // cli/compare.cpp
 void add_check_command(CLI::App&);        // cli/compare.cpp
 
+void add_certify_command(CLI::App& app);  // cli/certify.cpp
+
 }  // namespace hosm::app
