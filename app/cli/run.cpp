@@ -31,6 +31,22 @@ namespace hosm::app {
 
 namespace {
 
+// CLI11's own number validators print the whole double range; these say what is expected.
+CLI::Validator number_check(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& s) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(s, &used);
+          if (used == s.size() && std::isfinite(v) && (v > 0 || (allow_zero && v == 0))) return "";
+        } catch (const std::exception&) {
+        }
+        return std::string(allow_zero ? "expected a number >= 0" : "expected a positive number") + ", got '" + s + "'";
+      },
+      allow_zero ? "NUMBER >= 0" : "NUMBER > 0", allow_zero ? "non-negative" : "positive");
+}
+CLI::Validator positive_number() { return number_check(false); }
+
 struct RunOptions {
   std::string scenario;
   std::string out;
@@ -157,11 +173,11 @@ void add_run_command(CLI::App& app) {
                                         "summary.json and plots into renders/<name>/");
   cmd->add_option("scenario", o->scenario, "scenario YAML file (e.g. assets/scenarios/paper-fixed-time.yaml)")->required();
   cmd->add_option("--out", o->out, "output folder (default renders/<scenario name>/)");
-  cmd->add_option("--period", o->period, "control period h_0 (overrides sim.control_period)")->check(CLI::PositiveNumber);
+  cmd->add_option("--period", o->period, "control period h_0 (overrides sim.control_period)")->check(positive_number());
   cmd->add_flag("--fixed-period", o->fixed, "hold the period fixed at h_0 (turns sim.adaptive off)");
-  cmd->add_option("--min-period", o->min_period, "adaptive rule: smallest period")->check(CLI::PositiveNumber);
-  cmd->add_option("--max-period", o->max_period, "adaptive rule: largest period")->check(CLI::PositiveNumber);
-  cmd->add_option("--duration", o->duration, "simulated time (overrides sim.duration)")->check(CLI::PositiveNumber);
+  cmd->add_option("--min-period", o->min_period, "adaptive rule: smallest period")->check(positive_number());
+  cmd->add_option("--max-period", o->max_period, "adaptive rule: largest period")->check(positive_number());
+  cmd->add_option("--duration", o->duration, "simulated time (overrides sim.duration)")->check(positive_number());
   cmd->add_flag("--no-plots", o->no_plots, "do not draw the PNG plots");
   cmd->add_flag("--no-analysis", o->no_analysis, "fixed-time law: skip computing the bound T_u + T_f");
   cmd->add_flag("--no-video", o->no_video, "MuJoCo plants: no video");

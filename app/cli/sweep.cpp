@@ -27,6 +27,23 @@ namespace hosm::app {
 
 namespace {
 
+// CLI11's own number validators print the whole double range; these say what is expected.
+CLI::Validator number_check(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& s) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(s, &used);
+          if (used == s.size() && std::isfinite(v) && (v > 0 || (allow_zero && v == 0))) return "";
+        } catch (const std::exception&) {
+        }
+        return std::string(allow_zero ? "expected a number >= 0" : "expected a positive number") + ", got '" + s + "'";
+      },
+      allow_zero ? "NUMBER >= 0" : "NUMBER > 0", allow_zero ? "non-negative" : "positive");
+}
+CLI::Validator positive_number() { return number_check(false); }
+CLI::Validator non_negative_number() { return number_check(true); }
+
 using nlohmann::json;
 
 struct SweepOptions {
@@ -274,13 +291,13 @@ void add_sweep_command(CLI::App& app) {
   cmd->add_option("--seed", o->seed, "seed of the random directions")->capture_default_str();
   cmd->add_option("--count", o->count, "number of initial conditions")->check(CLI::Range(1, 1000000))->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads (0 = every core)")->check(CLI::Range(0, 4096))->capture_default_str();
-  cmd->add_option("--min-mag", o->min_mag, "smallest |z0|")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--max-mag", o->max_mag, "largest |z0|")->check(CLI::PositiveNumber)->capture_default_str();
-  cmd->add_option("--duration", o->duration, "simulated time per run (overrides sim.duration)")->check(CLI::PositiveNumber);
+  cmd->add_option("--min-mag", o->min_mag, "smallest |z0|")->check(positive_number())->capture_default_str();
+  cmd->add_option("--max-mag", o->max_mag, "largest |z0|")->check(positive_number())->capture_default_str();
+  cmd->add_option("--duration", o->duration, "simulated time per run (overrides sim.duration)")->check(positive_number());
   cmd->add_option("--stop-after-settled", o->stop_after,
                   "end a run once it has stayed in the band this long (0 = run the full duration; default: the "
                   "scenario's sim.stop_after_settled, or 2 s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   cmd->add_flag("--no-plots", o->no_plots, "do not draw sweep.png");
   cmd->add_flag("--quiet", o->quiet, "no progress, no result lines");
   cmd->callback([o] { run_sweeps(*o); });

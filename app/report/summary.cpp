@@ -115,7 +115,7 @@ json paper_claims(const ChainScenario& sc, const ChainRunResult& res, const std:
   json settle_meas = {{"converged", res.converged}, {"settling_time", opt_num(res.settling_time)},
                       {"final_max_abs_z", max_of(res.final_z)}};
 
-  if (!L.robust) {
+  if (!L.robust && (hong_like || L.type == "bounded" || L.type == "fixed-time" || L.type == "levant")) {
     out.push_back(claim("the nominal law stabilises the pure chain only; the perturbed chain needs robust: true",
                         "Theorem 4", nullptr, settle_meas, nullptr));
   }
@@ -247,7 +247,13 @@ json run_summary(const ChainScenario& sc, const BuiltLaw& law, const ChainRunRes
   if (!res.message.empty()) j["message"] = res.message;
   j["diverged"] = res.status == RunStatus::diverged;
   j["converged"] = res.converged;
-  j["settling_time"] = opt_num(res.settling_time);
+  // From the recorded data (trajectory.hpp's settling_time); the recording keeps the last
+  // sampling instant outside the band and the next one, so it equals the value checked at
+  // every control update, which is given too.
+  const std::optional<double> from_data =
+      res.trajectory.samples.empty() ? res.settling_time : settling_time(res.trajectory, sc.sim.threshold);
+  j["settling_time"] = opt_num(from_data);
+  j["settling_time_every_update"] = opt_num(res.settling_time);
   j["threshold"] = sc.sim.threshold;
   j["max_abs_u"] = res.max_abs_u;
   j["min_nonzero_abs_u"] = res.min_abs_u;

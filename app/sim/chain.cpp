@@ -72,11 +72,11 @@ void propagate_piece(double* z, int r, double t, double tau, double u, Signal& p
     c0 = phi(t) + gamma(t) * u;
   } else {
     const Gauss3& g = gauss3();
-    double f[3];
-    for (int j = 0; j < 3; ++j) {
-      const double s = t + g.x[j] * tau;
-      f[j] = phi(s) + gamma(s) * u;
-    }
+    double p[3], q[3], f[3];
+    const double half = (g.x[1] - g.x[0]) * tau;  // nodes t + τ/2 ∓ half, t + τ/2
+    phi.eval3(t + 0.5 * tau, half, p);
+    gamma.eval3(t + 0.5 * tau, half, q);
+    for (int j = 0; j < 3; ++j) f[j] = p[j] + q[j] * u;
     c0 = g.inv[0][0] * f[0] + g.inv[0][1] * f[1] + g.inv[0][2] * f[2];
     c1 = g.inv[1][0] * f[0] + g.inv[1][1] * f[1] + g.inv[1][2] * f[2];
     c2 = g.inv[2][0] * f[0] + g.inv[2][1] * f[1] + g.inv[2][2] * f[2];

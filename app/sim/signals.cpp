@@ -118,7 +118,12 @@ std::string SignalSpec::describe() const {
       return with_offset(num(amplitude) + "·noise(hold " + num(hold) + ", seed " + std::to_string(seed) + ")");
     case Kind::sum: {
       std::string s;
-      for (const auto& t : terms) s += (s.empty() ? "" : " + ") + ("(" + t.describe() + ")");
+      for (const auto& t : terms) {
+        if (!s.empty()) s += " + ";
+        s += '(';
+        s += t.describe();
+        s += ')';
+      }
       return s.empty() ? "0" : s;
     }
   }
@@ -139,6 +144,33 @@ Signal::Signal(SignalSpec spec) : spec_(std::move(spec)) {
 double Signal::operator()(double t) {
   std::size_t slot = 0;
   return eval(spec_, slot, t);
+}
+
+void Signal::eval3(double mid, double half, double out[3]) {
+  const auto k = spec_.kind;
+  if (k == SignalSpec::Kind::sine || k == SignalSpec::Kind::cosine) {
+    if (half != cached_half_) {
+      cached_half_ = half;
+      cached_sd_ = std::sin(spec_.omega * half);
+      cached_cd_ = std::cos(spec_.omega * half);
+    }
+    const double a = spec_.omega * mid + spec_.phase;
+    const double S = std::sin(a), C = std::cos(a);
+    const double A = spec_.amplitude, o = spec_.offset;
+    if (k == SignalSpec::Kind::sine) {
+      out[0] = o + A * (S * cached_cd_ - C * cached_sd_);
+      out[1] = o + A * S;
+      out[2] = o + A * (S * cached_cd_ + C * cached_sd_);
+    } else {
+      out[0] = o + A * (C * cached_cd_ + S * cached_sd_);
+      out[1] = o + A * C;
+      out[2] = o + A * (C * cached_cd_ - S * cached_sd_);
+    }
+    return;
+  }
+  out[0] = (*this)(mid - half);
+  out[1] = (*this)(mid);
+  out[2] = (*this)(mid + half);
 }
 
 double Signal::eval(const SignalSpec& s, std::size_t& slot, double t) {

@@ -69,6 +69,10 @@ class Signal {
   /// The first time > t at which the signal jumps (square edges, noise hold boundaries);
   /// +inf for smooth signals. The simulator splits its integration steps there.
   [[nodiscard]] double next_break(double t) const;
+  /// s(mid − half), s(mid), s(mid + half) into out[0..2] (the simulator's Gauss nodes). For a
+  /// sin/cos shape this costs one sin and one cos (angle addition, the half-width terms are
+  /// cached while the step does not change) instead of three of each.
+  void eval3(double mid, double half, double out[3]);
   [[nodiscard]] bool smooth() const { return smooth_; }
   [[nodiscard]] const SignalSpec& spec() const { return spec_; }
 
@@ -84,6 +88,7 @@ class Signal {
   SignalSpec spec_;
   std::vector<NoiseState> noise_;  // one per noise node, in depth-first order
   bool smooth_ = true;
+  double cached_half_ = -1.0, cached_sd_ = 0.0, cached_cd_ = 1.0;
 };
 
 /// Parses a signal node (a number or a map with `type`); errors name file, line and key.
