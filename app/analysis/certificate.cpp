@@ -124,7 +124,9 @@ Certificate certify_law(const LawSpec& spec, std::span<const double> z0, const L
     cert.details["far"] = d;
     if (smooth) reason = "far: V is not C1: " + *smooth;
     else if (!df.decreasing) reason = "far: V does not decrease on its whole unit level set";
-    const double C2 = certified_C(near, spec, opt, "near", cert.details, reason);
+    std::string near_reason;  // the far law's failure, if any, is the one to report
+    const double C2 = certified_C(near, spec, opt, "near", cert.details, near_reason);
+    if (reason.empty()) reason = near_reason;
     if (reason.empty() && C2 > 0.0) {
       const double B = spec.level.value_or(1.0);
       const LevelE E = level_E(far.pair(), near.pair(), B, opt);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "analysis/certificate.hpp"
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
 #include "hosm/analysis.hpp"
@@ -180,22 +181,13 @@ void add_analyze_command(CLI::App& app) {
       const Nested far = make("hong", r, spec.kappa_far, spec.gains, spec.c);
       const Nested near = make(spec.inner, r, spec.kappa, spec.gains, spec.c);
       json pf = analyse_nested(far, "far", spec, lo), pn = analyse_nested(near, "near", spec, lo);
-      const double B = spec.level.value_or(1.0);
-      const LevelE E = level_E(far.pair(), near.pair(), B, lo);
-      bounds["level_B"] = B;
-      bounds["E_paper_boundary_min"] = num(E.boundary);
-      bounds["E_exterior_min"] = num(E.exterior);
-      const double C1 = pf["C"].is_null() ? NAN : pf["C"].get<double>();
-      const double C2 = pn["C"].is_null() ? NAN : pn["C"].get<double>();
-      const FixedTimeBound ft = fixed_time_bound(E.exterior, C1, far.weights().kappa(), B, C2, near.alpha());
-      const bool ok = pf["decreasing"].get<bool>() && pn["certified"].get<bool>() && E.exterior > 0.0;
-      bounds["T_u"] = num(ft.T_u);
-      bounds["T_f"] = num(ft.T_f);
-      bounds["fixed_time_bound"] = ok ? num(ft.total()) : json(nullptr);
-      if (!ok) bounds["fixed_time_bound_note"] = "an assumption fails: see the laws' reports";
-      else if (!pf["C1"].get<bool>())
-        bounds["fixed_time_bound_note"] = "the far law's V is not C1 (kappa > 0); the bound treats V' <= -C V^alpha "
-                                          "as holding almost everywhere";
+      // The bound itself comes from the one set of certification rules (analysis/certificate).
+      const Certificate cert = certify_law(spec, z0, lo);
+      bounds["level_B"] = spec.level.value_or(1.0);
+      for (const char* k : {"E", "T_u", "T_f"})
+        bounds[k] = cert.details.contains(k) ? cert.details[k] : json(nullptr);
+      bounds["fixed_time_bound"] = cert.certified ? json(cert.bound) : json(nullptr);
+      bounds["fixed_time_bound_note"] = cert.reason;
       rep["laws"].push_back(pf);
       rep["laws"].push_back(pn);
     } else if (spec.type == "linear" || spec.type == "pd") {

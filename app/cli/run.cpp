@@ -19,13 +19,7 @@
 #include "scenario/chain_scenario.hpp"
 #include "sim/chain.hpp"
 
-// The MuJoCo runner is compiled into hosm_app once its source exists (the build globs app/).
-#if __has_include("sim/mujoco_run.cpp")
 #include "sim/mujoco_run.hpp"
-#define HOSM_HAVE_MUJOCO_RUN 1
-#else
-#define HOSM_HAVE_MUJOCO_RUN 0
-#endif
 
 namespace hosm::app {
 
@@ -86,17 +80,12 @@ void apply_overrides(ChainScenario& sc, const RunOptions& o) {
 }
 
 int run_mujoco(const RunOptions& o, const YamlRef& root) {
-#if HOSM_HAVE_MUJOCO_RUN
   MujocoRunOptions mo;
   if (!o.out.empty()) mo.out_dir = o.out;
   if (o.no_video) mo.video = false;
   mo.progress = !o.quiet;
   mo.quiet = o.quiet;
   return run_mujoco_scenario(root, mo);
-#else
-  (void)o;
-  throw std::runtime_error(root.file + ": plant.type mujoco: mujoco plants not built yet (app/sim/mujoco_run.cpp is missing)");
-#endif
 }
 
 void run_chain(const RunOptions& o, ChainScenario sc) {

@@ -4,6 +4,7 @@
 #include <memory>
 #include <sstream>
 
+#include "analysis/certificate.hpp"
 #include "hosm/analysis.hpp"
 #include "hosm/hong.hpp"
 #include "report/atomic_file.hpp"
@@ -59,44 +60,23 @@ FixedTimeEstimate estimate_fixed_time_bound(const LawSpec& spec, int samples) {
     ft.reason = "not a fixed-time law";
     return ft;
   }
-  if (spec.tau != 1.0) {
-    ft.reason = "time-rescaled law (tau != 1): divide the unscaled bound by tau; not computed";
-    return ft;
-  }
   try {
-    const int r = spec.r;
     LevelSetOptions lo;
     lo.samples = samples;
-    const HongLaw far(r, spec.kappa_far, spec.gains);
-    std::unique_ptr<HongLaw> near_h;
-    std::unique_ptr<HongModifiedLaw> near_m;
-    if (spec.inner == "hong") near_h = std::make_unique<HongLaw>(r, spec.kappa, spec.gains);
-    else near_m = std::make_unique<HongModifiedLaw>(r, spec.kappa, spec.gains, spec.c);
-    const Law& nl = near_h ? static_cast<const Law&>(*near_h) : *near_m;
-    const Lyapunov& nV = near_h ? static_cast<const Lyapunov&>(*near_h) : *near_m;
-    const Weights& nw = near_h ? near_h->weights() : near_m->weights();
-    const double na = near_h ? near_h->decay_exponent() : near_m->decay_exponent();
-    const HomogeneousPair pf{far, far, far.weights(), far.decay_exponent()};
-    const HomogeneousPair pn{nl, nV, nw, na};
-    const DecayReport df = check_decay(pf, lo), dn = check_decay(pn, lo);
+    std::vector<double> z0(static_cast<std::size_t>(spec.r), 0.0);  // the §4.2 bound is uniform in z0
+    z0[0] = 1.0;
+    const Certificate c = certify_law(spec, z0, lo);
+    auto num = [&](const json& j, const char* k) {
+      return j.contains(k) && j[k].is_number() ? j[k].get<double>() : std::nan("");
+    };
+    ft.available = c.certified;
+    ft.reason = c.reason;
     ft.B = spec.level.value_or(1.0);
-    ft.C1 = df.C;
-    ft.C2 = dn.C;
-    const LevelE E = level_E(pf, pn, ft.B, lo);
-    ft.E = E.exterior;
-    const FixedTimeBound b = fixed_time_bound(E.exterior, df.C, spec.kappa_far, ft.B, dn.C, na);
-    ft.T_u = b.T_u;
-    ft.T_f = b.T_f;
-    if (!df.decreasing) ft.reason = "the far law's V does not decrease on its unit level set (C1 <= 0)";
-    else if (!dn.decreasing) ft.reason = "the near law's V does not decrease on its unit level set (C2 <= 0)";
-    else if (!(E.exterior > 0)) ft.reason = "the level E is not positive";
-    else if (!std::isfinite(b.total())) ft.reason = "the bound is not finite";
-    else {
-      ft.available = true;
-      ft.reason = "numerical level-set estimate (" + std::to_string(samples) +
-                  " samples per check); the far law's V is not C1 for kappa > 0, the bound treats "
-                  "V' <= -C V^alpha as holding almost everywhere";
-    }
+    ft.T_u = num(c.details, "T_u");
+    ft.T_f = num(c.details, "T_f");
+    ft.E = num(c.details, "E");
+    if (c.details.contains("far")) ft.C1 = num(c.details["far"], "C");
+    if (c.details.contains("near")) ft.C2 = num(c.details["near"], "C");
   } catch (const std::exception& e) {
     ft.reason = std::string("analysis failed: ") + e.what();
   }

@@ -112,43 +112,6 @@ double NestedChain::control(State z) const noexcept {
   return scale_pow2(control_direct(y.data()), k * degree_u);
 }
 
-void NestedChain::control_batch(std::span<const double> z, std::span<double> u) const noexcept {
-  constexpr std::size_t kLanes = 16;
-  const std::size_t n = u.size(), rr = ix(r);
-  for (std::size_t base = 0; base < n; base += kLanes) {
-    const std::size_t lanes = std::min(kLanes, n - base);
-    const double* zb = z.data() + base * rr;
-    bool plain[kLanes];  // lanes that need the rescaled (or all-zero) path go through control()
-    double sv[kLanes], lv[kLanes];
-    for (std::size_t k = 0; k < lanes; ++k) {
-      bool zero = false;
-      const int e = size_log2(State(zb + k * rr, rr), zero);
-      plain[k] = !zero && !linear && e >= -safe_log2 && e <= safe_log2;
-      const double z1 = zb[k * rr];
-      sv[k] = -sign0(z1);
-      lv[k] = sv[k] != 0.0 ? log_l[1] + q[1] * (m[1] * std::log(std::fabs(z1))) : 0.0;
-    }
-    for (int i = 2; i <= r; ++i) {  // the same recursion as control_direct, one stage for all lanes
-      const double mi = m[ix(i)];
-      for (std::size_t k = 0; k < lanes; ++k) {
-        const double zi = zb[k * rr + ix(i - 1)];
-        const double A = zi == 0.0 ? 0.0 : std::copysign(std::exp(mi * std::log(std::fabs(zi))), zi);
-        const double B = sv[k] == 0.0 ? 0.0 : sv[k] * std::exp(mi * lv[k]);
-        const double w = A - B;
-        sv[k] = -sign0(w);
-        lv[k] = sv[k] != 0.0 ? log_l[ix(i)] + q[ix(i)] * std::log(std::fabs(w)) : 0.0;
-      }
-    }
-    for (std::size_t k = 0; k < lanes; ++k) {
-      if (!plain[k]) {
-        u[base + k] = control(State(zb + k * rr, rr));
-        continue;
-      }
-      u[base + k] = sv[k] == 0.0 ? 0.0 : (bounded ? sv[k] * l[ix(r)] : sv[k] * std::exp(lv[k]));
-    }
-  }
-}
-
 void NestedChain::stages(State z, std::span<double> w, std::span<double> v) const noexcept {
   double vprev = 0.0;
   for (int i = 1; i <= r; ++i) {

@@ -94,33 +94,3 @@ BENCHMARK(BM_HongLyapunov)->Arg(-25);
 BENCHMARK(BM_FixedTimeRobust);
 BENCHMARK(BM_Levant);
 
-namespace {
-
-// The library's batch evaluation over the same 1024 states: per-state time = reported / 1024.
-void BM_HongLibraryBatch1024(benchmark::State& st) {
-  const hosm::HongLaw law(3, st.range(0) / 100.0, kGains);
-  const auto& zs = states();
-  std::vector<double> flat, u(kStates);
-  for (const auto& z : zs) flat.insert(flat.end(), z.begin(), z.end());
-  for (auto _ : st) {
-    law.control_batch(flat, u);
-    benchmark::DoNotOptimize(u.data());
-  }
-  st.SetItemsProcessed(st.iterations() * static_cast<long>(kStates));
-}
-
-void BM_HongStraightforwardPow1024(benchmark::State& st) {
-  const double kappa = st.range(0) / 100.0;
-  const auto& zs = states();
-  std::vector<double> u(kStates);
-  for (auto _ : st) {
-    for (std::size_t k = 0; k < kStates; ++k) u[k] = hosm::reference::hong(zs[k], kappa, kGains);
-    benchmark::DoNotOptimize(u.data());
-  }
-  st.SetItemsProcessed(st.iterations() * static_cast<long>(kStates));
-}
-
-}  // namespace
-
-BENCHMARK(BM_HongLibraryBatch1024)->Arg(-25)->Arg(25);
-BENCHMARK(BM_HongStraightforwardPow1024)->Arg(-25)->Arg(25);

@@ -235,26 +235,6 @@ TEST(HongLaw, LyapunovAccurateNearTheSlidingSurfaces) {
   }
 }
 
-// control_batch evaluates lane by lane but must equal control() state by state, zeros and
-// extreme scales (which take the rescaled path) included.
-RC_GTEST_PROP(HongLaw, BatchEqualsOneByOne, ()) {
-  const Case c = *hong_case();
-  const HongLaw h(c.r, c.kappa, c.l);
-  const int n = *rc::gen::inRange(1, 40);
-  std::vector<double> flat;
-  for (int k = 0; k < n; ++k) {
-    auto z = *hosm::testing::state(c.r, -3, 3);
-    if (k % 7 == 3) z[0] = 0.0;
-    if (k % 11 == 5) z.back() *= 1e200;
-    flat.insert(flat.end(), z.begin(), z.end());
-  }
-  std::vector<double> u(static_cast<std::size_t>(n));
-  h.control_batch(flat, u);
-  for (int k = 0; k < n; ++k)
-    RC_ASSERT(u[static_cast<std::size_t>(k)] ==
-              h.control(State(flat.data() + k * c.r, static_cast<std::size_t>(c.r))));
-}
-
 // One pass for V and u (used by the switched laws) gives the same u as control() and the
 // same V as value() computed alone.
 RC_GTEST_PROP(HongModifiedLaw, FusedEvaluationMatches, ()) {

@@ -35,9 +35,6 @@ struct NestedChain {
 
   /// u = v_r (fast, no allocation, finite for every finite z).
   [[nodiscard]] double control(State z) const noexcept;
-  /// u for n states at once (z row-major n × r, u of size n): the stages run lane by lane so
-  /// that independent evaluations overlap; identical results to control() state by state.
-  void control_batch(std::span<const double> z, std::span<double> u) const noexcept;
   /// V(z) (finite for every finite z).
   [[nodiscard]] double lyapunov(State z) const noexcept { return evaluate(z, nullptr); }
   /// V(z), and u = v_r into *u when u is not null, from one pass through the stages.
@@ -64,9 +61,6 @@ class HongLaw final : public Law, public Lyapunov {
 
   [[nodiscard]] int order() const noexcept override { return chain_.r; }
   [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
-  void control_batch(std::span<const double> z, std::span<double> u) const noexcept override {
-    chain_.control_batch(z, u);
-  }
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
   [[nodiscard]] double value_with_control(State z, double* u) const noexcept override { return chain_.evaluate(z, u); }
@@ -95,9 +89,6 @@ class HongModifiedLaw final : public Law, public Lyapunov {
 
   [[nodiscard]] int order() const noexcept override { return chain_.r; }
   [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
-  void control_batch(std::span<const double> z, std::span<double> u) const noexcept override {
-    chain_.control_batch(z, u);
-  }
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
   [[nodiscard]] double value_with_control(State z, double* u) const noexcept override { return chain_.evaluate(z, u); }

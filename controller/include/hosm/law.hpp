@@ -23,12 +23,6 @@ class Law {
   [[nodiscard]] virtual int order() const noexcept = 0;
   /// The control value for state z (z.size() == order()). Finite for every finite z.
   [[nodiscard]] virtual double control(State z) const noexcept = 0;
-  /// Many evaluations at once: z holds n states row-major (n × order()), u receives n values.
-  /// Equal to calling control() on each state; laws override it where batching pays.
-  virtual void control_batch(std::span<const double> z, std::span<double> u) const noexcept {
-    const auto r = static_cast<std::size_t>(order());
-    for (std::size_t k = 0; k < u.size(); ++k) u[k] = control(z.subspan(k * r, r));
-  }
   /// A short human-readable description ("hong kappa=-0.25 l=(1,3,10)").
   [[nodiscard]] virtual std::string describe() const = 0;
   /// For switched laws: which branch is active at z (0 = the far/outer law, 1 = the near/inner
