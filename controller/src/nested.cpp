@@ -123,7 +123,7 @@ void NestedChain::stages(State z, std::span<double> w, std::span<double> v) cons
   }
 }
 
-double NestedChain::evaluate_direct(const double* z, double* u) const noexcept {
+double NestedChain::evaluate_direct(const double* z, double* u, double stop_above) const noexcept {
   double V = 0.0;
   if (linear) {  // κ = 0: W_i = (z_i − v_{i−1})²/2 and v_i = −l_i (z_i − v_{i−1}), exactly
     double v = 0.0;
@@ -159,6 +159,7 @@ double NestedChain::evaluate_direct(const double* z, double* u) const noexcept {
                              : std::max(0.0, (az * aA - av * aB) / n - B * (zi - v));
     }
     V += delta[ix(i)] == 1.0 ? W : (W > 0.0 ? std::exp(delta[ix(i)] * std::log(W)) : 0.0);  // Σ W_i^{δ_i}
+    if (V > stop_above) return V;  // every W_i ≥ 0: V already exceeds the caller's level
     if (i == 1) {  // as in control_direct, so that u is bit-identical to control()
       sv = -sign0(zi);
       if (sv != 0.0) lv = log_l[1] + q[1] * (mi * std::log(az));
@@ -172,18 +173,18 @@ double NestedChain::evaluate_direct(const double* z, double* u) const noexcept {
   return V;
 }
 
-double NestedChain::evaluate(State z, double* u) const noexcept {
+double NestedChain::evaluate(State z, double* u, double stop_above) const noexcept {
   bool zero = false;
   const int k = size_log2(z, zero);
   if (zero) {
     if (u) *u = 0.0;
     return 0.0;
   }
-  if (k >= -safe_log2 && k <= safe_log2) return evaluate_direct(z.data(), u);
+  if (k >= -safe_log2 && k <= safe_log2) return evaluate_direct(z.data(), u, stop_above);
   // Homogeneity: V(z) = ρ^{deg V} V(ζ_{1/ρ} z), ω(z) = ρ^{deg u} ω(ζ_{1/ρ} z), ρ = 2^k.
   std::array<double, kMaxOrder> y{};
   for (int i = 1; i <= r; ++i) y[ix(i - 1)] = scale_pow2(z[ix(i - 1)], -k * weights.p(i));
-  const double V = evaluate_direct(y.data(), u);
+  const double V = evaluate_direct(y.data(), u, INFINITY);  // (no early stop on this rare path)
   if (u) *u = scale_pow2(*u, k * degree_u);
   return scale_pow2(V, k * degree_v);
 }

@@ -23,7 +23,7 @@ double SwitchedLaw::control(State z) const noexcept {
   // When V is the inner law's own Lyapunov function both come from one pass.
   if (switching_->paired_law() == inner_.get()) {
     double u = 0.0;
-    const double V = switching_->value_with_control(z, &u);
+    const double V = switching_->value_with_control(z, &u, level_);
     return V <= level_ ? u : outer_->control(z);
   }
   return active_branch(z) == 1 ? inner_->control(z) : outer_->control(z);

@@ -99,3 +99,16 @@ TEST(TimeRescaledLaw, AcceleratesTheClosedLoopByTau) {
   const auto z = simulate(fast, {y0[0], tau * y0[1], tau * tau * y0[2]}, 2.0 / tau, 20000);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(z[static_cast<std::size_t>(i)], std::pow(tau, i) * y[static_cast<std::size_t>(i)], 1e-6);
 }
+
+// The fast path (V and the inner control from one pass, stopping once V exceeds the level)
+// picks the same branch and value as evaluating V and both laws separately.
+RC_GTEST_PROP(SwitchedLaw, FastPathEqualsTheDefinition, ()) {
+  const auto l = *hosm::testing::gains(3);
+  auto z = *hosm::testing::state(3, -3, 3);
+  const double level = std::pow(10.0, *uniform(-3, 3));
+  auto far = std::make_shared<HongLaw>(3, 0.25, l);
+  auto near = std::make_shared<HongModifiedLaw>(3, -0.25, l, 1.0);
+  const SwitchedLaw sw(far, near, near, level);
+  const double expect = near->value(z) <= level ? near->control(z) : far->control(z);
+  RC_ASSERT(sw.control(z) == expect);
+}

@@ -37,8 +37,9 @@ struct NestedChain {
   [[nodiscard]] double control(State z) const noexcept;
   /// V(z) (finite for every finite z).
   [[nodiscard]] double lyapunov(State z) const noexcept { return evaluate(z, nullptr); }
-  /// V(z), and u = v_r into *u when u is not null, from one pass through the stages.
-  [[nodiscard]] double evaluate(State z, double* u) const noexcept;
+  /// V(z), and u = v_r into *u when u is not null, from one pass through the stages; stops
+  /// early (returning a lower bound of V, *u unset) once the partial sum exceeds stop_above.
+  [[nodiscard]] double evaluate(State z, double* u, double stop_above = INFINITY) const noexcept;
   /// ∇V(z) by a reverse pass through the stages (exact derivatives; ±inf where V is not C¹).
   void gradient(State z, std::span<double> grad) const noexcept;
   /// w_i, v_i for i = 1..r, computed straightforwardly (used by tests and the analysis).
@@ -48,7 +49,7 @@ struct NestedChain {
 
  private:
   [[nodiscard]] double control_direct(const double* z) const noexcept;
-  [[nodiscard]] double evaluate_direct(const double* z, double* u) const noexcept;
+  [[nodiscard]] double evaluate_direct(const double* z, double* u, double stop_above) const noexcept;
   [[nodiscard]] int size_log2(State z, bool& all_zero) const noexcept;
 };
 
@@ -63,7 +64,9 @@ class HongLaw final : public Law, public Lyapunov {
   [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
-  [[nodiscard]] double value_with_control(State z, double* u) const noexcept override { return chain_.evaluate(z, u); }
+  [[nodiscard]] double value_with_control(State z, double* u, double stop_above = INFINITY) const noexcept override {
+    return chain_.evaluate(z, u, stop_above);
+  }
   [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
   void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
   /// deg V^H = 2 + κ; V̇ ≤ −C V^{(2+2κ)/(2+κ)} (Theorem 2).
@@ -91,7 +94,9 @@ class HongModifiedLaw final : public Law, public Lyapunov {
   [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
-  [[nodiscard]] double value_with_control(State z, double* u) const noexcept override { return chain_.evaluate(z, u); }
+  [[nodiscard]] double value_with_control(State z, double* u, double stop_above = INFINITY) const noexcept override {
+    return chain_.evaluate(z, u, stop_above);
+  }
   [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
   void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
   /// deg V̄ = c + 1; V̇ ≤ −C V̄^{(c+1+κ)/(c+1)} (Theorem 3).

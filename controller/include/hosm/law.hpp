@@ -6,6 +6,7 @@
 // Laws are immutable after construction and memoryless (the paper's switched laws switch
 // on a Lyapunov level of the current state, not on history), so one object can be shared
 // by many threads. control() never allocates and returns a finite number for every finite z.
+#include <cmath>
 #include <span>
 #include <string>
 
@@ -42,7 +43,11 @@ class Lyapunov {
   /// value_with_control computes V and that law's control in one pass); null otherwise.
   [[nodiscard]] virtual const Law* paired_law() const noexcept { return nullptr; }
   /// V(z), and the paired law's control into *u when u is not null and a law is paired.
-  [[nodiscard]] virtual double value_with_control(State z, double* u) const noexcept {
+  /// When V is found to exceed stop_above, an implementation may return early with a value
+  /// that only bounds V from below (> stop_above) and leave *u unset: a switched law needs no
+  /// more than that to know its outer law acts.
+  [[nodiscard]] virtual double value_with_control(State z, double* u, double stop_above = INFINITY) const noexcept {
+    (void)stop_above;
     if (u && paired_law()) *u = paired_law()->control(z);
     return value(z);
   }
