@@ -36,16 +36,16 @@ inline double w_series(double x, double n) {
   return sum;
 }
 
-// W = ∫_v^z (⌊s⌉^m − ⌊v⌉^m) ds ≥ 0, accurate also near z = v (where the closed form cancels).
-inline double integral_W(double z, double v, double m) {
-  const double n = m + 1.0;
-  if (v == 0.0) return std::pow(std::fabs(z), n) / n;
+// W = ∫_v^z (⌊s⌉^m − ⌊v⌉^m) ds ≥ 0 (eq. f_W) from the powers the stage already has:
+// az = |z|, aA = |z|^m, av = |v|, aB = |v|^m, so |z|^{m+1} = az·aA and |v|^{m+1} = av·aB.
+// Near z = v the closed form cancels; with z = v(1 + x) the series of g keeps it exact.
+inline double stage_W(double z, double v, double m, double aA, double aB) {
+  const double n = m + 1.0, az = std::fabs(z), av = std::fabs(v);
+  if (v == 0.0) return az * aA / n;
   if (z == v) return 0.0;
-  const double x = (z - v) / v;  // z = v (1 + x)
-  if (std::fabs(x) < 0.1) return std::pow(std::fabs(v), n) * std::max(0.0, w_series(x, n));
-  const double A = sig(z, m), B = sig(v, m);
-  const double W = (std::fabs(z) * std::fabs(A) - std::fabs(v) * std::fabs(B)) / n - B * (z - v);
-  return std::max(0.0, W);
+  const double x = (z - v) / v;
+  if (std::fabs(x) < 0.1) return av * aB * std::max(0.0, w_series(x, n));
+  return std::max(0.0, (az * aA - av * aB) / n - std::copysign(aB, v) * (z - v));
 }
 
 }  // namespace
@@ -112,17 +112,6 @@ double NestedChain::control(State z) const noexcept {
   return scale_pow2(control_direct(y.data()), k * degree_u);
 }
 
-void NestedChain::stages(State z, std::span<double> w, std::span<double> v) const noexcept {
-  double vprev = 0.0;
-  for (int i = 1; i <= r; ++i) {
-    const double wi = sig(z[ix(i - 1)], m[ix(i)]) - sig(vprev, m[ix(i)]);
-    const double vi = -l[ix(i)] * sig(wi, q[ix(i)]);
-    w[ix(i - 1)] = wi;
-    v[ix(i - 1)] = vi;
-    vprev = vi;
-  }
-}
-
 double NestedChain::evaluate_direct(const double* z, double* u, double stop_above) const noexcept {
   double V = 0.0;
   if (linear) {  // κ = 0: W_i = (z_i − v_{i−1})²/2 and v_i = −l_i (z_i − v_{i−1}), exactly
@@ -139,7 +128,7 @@ double NestedChain::evaluate_direct(const double* z, double* u, double stop_abov
   // from the same powers: |z|^{m+1} = |z||A| and |v|^{m+1} = |v||B| cost nothing more.
   double sv = 0.0, lv = 0.0;  // sign and log|v_{i−1}| (sv = 0: v_{i−1} = 0)
   for (int i = 1; i <= r; ++i) {
-    const double zi = z[ix(i - 1)], mi = m[ix(i)], n = mi + 1.0;
+    const double zi = z[ix(i - 1)], mi = m[ix(i)];
     const double az = std::fabs(zi);
     const double aA = zi == 0.0 ? 0.0 : std::exp(mi * std::log(az));  // |A| = |z_i|^{m_i}
     double av = 0.0, aB = 0.0;                                          // |v_{i−1}|, |B| = |v_{i−1}|^{m_i}
@@ -148,16 +137,7 @@ double NestedChain::evaluate_direct(const double* z, double* u, double stop_abov
       aB = std::exp(mi * lv);
     }
     const double A = std::copysign(aA, zi), B = sv * aB, v = sv * av;
-    double W;  // eq. f_W, accurate near z_i = v_{i−1} through the series in x = (z − v)/v
-    if (sv == 0.0) {
-      W = az * aA / n;
-    } else if (zi == v) {
-      W = 0.0;
-    } else {
-      const double x = (zi - v) / v;
-      W = std::fabs(x) < 0.1 ? av * aB * std::max(0.0, w_series(x, n))
-                             : std::max(0.0, (az * aA - av * aB) / n - B * (zi - v));
-    }
+    const double W = stage_W(zi, v, mi, aA, aB);
     V += delta[ix(i)] == 1.0 ? W : (W > 0.0 ? std::exp(delta[ix(i)] * std::log(W)) : 0.0);  // Σ W_i^{δ_i}
     if (V > stop_above) return V;  // every W_i ≥ 0: V already exceeds the caller's level
     if (i == 1) {  // as in control_direct, so that u is bit-identical to control()
@@ -197,7 +177,7 @@ void NestedChain::gradient(State z, std::span<double> grad) const noexcept {
     const double zi = z[ix(i - 1)], mi = m[ix(i)];
     w[ix(i)] = sig(zi, mi) - sig(vprev, mi);
     v[ix(i)] = -l[ix(i)] * sig(w[ix(i)], q[ix(i)]);
-    const double Wi = integral_W(zi, vprev, mi);
+    const double Wi = stage_W(zi, vprev, mi, std::fabs(sig(zi, mi)), std::fabs(sig(vprev, mi)));
     const double di = delta[ix(i)];
     d[ix(i)] = di == 1.0 ? 1.0 : (Wi == 0.0 ? (di > 1.0 ? 0.0 : INFINITY) : di * std::pow(Wi, di - 1.0));
     vprev = v[ix(i)];

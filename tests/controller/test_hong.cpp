@@ -248,3 +248,14 @@ RC_GTEST_PROP(HongModifiedLaw, FusedEvaluationMatches, ()) {
   (void)reference::hm(c.z, c.kappa, c.l, 1.3, &V_ref);
   RC_ASSERT(close(V, V_ref, 1e-7, 1e-200));
 }
+
+// Definition 6: Γ_{i,c}(ζ_ε z) = ε Γ_{i,c}(z), for every i ≤ r and c ≥ max p_j.
+RC_GTEST_PROP(HomogeneousNorm, IsHomogeneousOfDegreeOne, ()) {
+  const Case c = *hong_case(true);
+  const Weights w(c.r, c.kappa);
+  const double cc = *uniform(1.0, 4.0), eps = std::pow(10.0, *uniform(-2, 2));
+  const int i = *rc::gen::inRange(1, c.r + 1);
+  std::vector<double> zd(c.z.size());
+  dilate(w, eps, c.z, zd);
+  RC_ASSERT(close(homogeneous_norm(w, cc, zd, i), eps * homogeneous_norm(w, cc, c.z, i), 1e-10));
+}

@@ -42,8 +42,6 @@ struct NestedChain {
   [[nodiscard]] double evaluate(State z, double* u, double stop_above = INFINITY) const noexcept;
   /// ∇V(z) by a reverse pass through the stages (exact derivatives; ±inf where V is not C¹).
   void gradient(State z, std::span<double> grad) const noexcept;
-  /// w_i, v_i for i = 1..r, computed straightforwardly (used by tests and the analysis).
-  void stages(State z, std::span<double> w, std::span<double> v) const noexcept;
 
   void finalize();  // fills the fast-path data; called by the law constructors
 
