@@ -75,7 +75,7 @@ int NestedChain::size_log2(State z, bool& all_zero) const noexcept {
     all_zero = false;
     best = std::max(best, exponent_of(zi) * inv_p[ix(i)]);
   }
-  return all_zero ? 0 : static_cast<int>(std::lround(best));
+  return all_zero ? 0 : static_cast<int>(best + (best >= 0.0 ? 0.5 : -0.5));  // round, no libm call
 }
 
 double NestedChain::control_direct(const double* z) const noexcept {
