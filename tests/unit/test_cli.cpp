@@ -2,6 +2,7 @@
 // digits, and for bad input one line on stderr naming the option, exit code 2, empty stdout.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -18,7 +19,10 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const std::string errfile = ::testing::TempDir() + "hosm_cli_err.txt";
+  // One file per call and process: ctest runs several of these tests at once.
+  static int calls = 0;
+  const std::string errfile =
+      ::testing::TempDir() + "hosm_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt";
   const std::string cmd = std::string(HOSM_BINARY) + " " + args + " 2>" + errfile;
   Result r{};
   FILE* p = ::popen(cmd.c_str(), "r");
@@ -30,6 +34,7 @@ Result run(const std::string& args) {
   std::stringstream ss;
   ss << e.rdbuf();
   r.err = ss.str();
+  std::remove(errfile.c_str());
   return r;
 }
 
@@ -93,7 +98,7 @@ TEST(Cli, AnalyzeReportsThePaperGainsAndTuneFixesThem) {
   const auto jb = nlohmann::json::parse(bad.out);
   EXPECT_FALSE(jb["laws"][0]["decreasing"].get<bool>());
   EXPECT_TRUE(jb["bounds"]["settling_time_bound"].is_null());
-  const std::string yaml = ::testing::TempDir() + "tuned.yaml";
+  const std::string yaml = ::testing::TempDir() + "tuned_" + std::to_string(::getpid()) + ".yaml";
   const Result t = run("tune --law hong --r 3 --kappa -1/3,-1/4 --out " + yaml);
   ASSERT_EQ(t.code, 0) << t.err;
   const auto jt = nlohmann::json::parse(t.out);
