@@ -10,7 +10,10 @@ file(GLOB HOSM_CONTROLLER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/co
 add_executable(hosm_controller_tests ${HOSM_CONTROLLER_TESTS})
 target_link_libraries(hosm_controller_tests PRIVATE hosm::controller GTest::gtest_main rapidcheck)
 target_include_directories(hosm_controller_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(hosm_controller_tests PROPERTIES LABELS "unit;controller" DISCOVERY_TIMEOUT 60)
+# Property tests draw their cases from rapidcheck; ctest fixes the seed so that a CI run is
+# reproducible (run the binary directly, or set RC_PARAMS, to explore other seeds).
+gtest_discover_tests(hosm_controller_tests PROPERTIES LABELS controller ENVIRONMENT "RC_PARAMS=seed=20261213"
+                     DISCOVERY_TIMEOUT 60)
 
 # The program: simulators, MuJoCo plants, rendering, scenarios, CLI (tests/unit/).
 if(TARGET hosm_app)
