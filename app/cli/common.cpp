@@ -96,6 +96,25 @@ BuiltLaw build_law_cli(const LawSpec& spec) {
   }
 }
 
+namespace {
+CLI::Validator number_check(bool allow_zero) {
+  return CLI::Validator(
+      [allow_zero](std::string& s) -> std::string {
+        try {
+          std::size_t used = 0;
+          const double v = std::stod(s, &used);
+          if (used == s.size() && std::isfinite(v) && (v > 0 || (allow_zero && v == 0))) return "";
+        } catch (const std::exception&) {
+        }
+        return std::string(allow_zero ? "expected a number >= 0" : "expected a positive number") + ", got '" + s + "'";
+      },
+      allow_zero ? "NUMBER >= 0" : "NUMBER > 0", allow_zero ? "non-negative" : "positive");
+}
+}  // namespace
+
+CLI::Validator positive_number() { return number_check(false); }
+CLI::Validator non_negative_number() { return number_check(true); }
+
 std::string json_number(double x) {
   if (!std::isfinite(x)) return "null";
   char buf[40];

@@ -42,6 +42,11 @@ void add_law_options(CLI::App& cmd, LawOptions& o, bool allow_switched = true);
 /// Parses "a/b" or a plain number; throws UsageError naming `option`.
 [[nodiscard]] double parse_number_or_fraction(const std::string& text, const std::string& option);
 
+/// CLI11 validators for numbers that say what is expected ("expected a positive number, got 'x'")
+/// instead of printing the whole double range.
+[[nodiscard]] CLI::Validator positive_number();
+[[nodiscard]] CLI::Validator non_negative_number();
+
 /// A number with 17 significant digits as JSON (NaN/inf become null).
 [[nodiscard]] std::string json_number(double x);
 

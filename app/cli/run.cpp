@@ -25,21 +25,6 @@ namespace hosm::app {
 
 namespace {
 
-// CLI11's own number validators print the whole double range; these say what is expected.
-CLI::Validator number_check(bool allow_zero) {
-  return CLI::Validator(
-      [allow_zero](std::string& s) -> std::string {
-        try {
-          std::size_t used = 0;
-          const double v = std::stod(s, &used);
-          if (used == s.size() && std::isfinite(v) && (v > 0 || (allow_zero && v == 0))) return "";
-        } catch (const std::exception&) {
-        }
-        return std::string(allow_zero ? "expected a number >= 0" : "expected a positive number") + ", got '" + s + "'";
-      },
-      allow_zero ? "NUMBER >= 0" : "NUMBER > 0", allow_zero ? "non-negative" : "positive");
-}
-CLI::Validator positive_number() { return number_check(false); }
 
 struct RunOptions {
   std::string scenario;

@@ -16,6 +16,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/common.hpp"
+#include "report/stats.hpp"
 #include "report/atomic_file.hpp"
 #include "report/plot.hpp"
 #include "report/progress.hpp"
@@ -27,22 +28,6 @@ namespace hosm::app {
 
 namespace {
 
-// CLI11's own number validators print the whole double range; these say what is expected.
-CLI::Validator number_check(bool allow_zero) {
-  return CLI::Validator(
-      [allow_zero](std::string& s) -> std::string {
-        try {
-          std::size_t used = 0;
-          const double v = std::stod(s, &used);
-          if (used == s.size() && std::isfinite(v) && (v > 0 || (allow_zero && v == 0))) return "";
-        } catch (const std::exception&) {
-        }
-        return std::string(allow_zero ? "expected a number >= 0" : "expected a positive number") + ", got '" + s + "'";
-      },
-      allow_zero ? "NUMBER >= 0" : "NUMBER > 0", allow_zero ? "non-negative" : "positive");
-}
-CLI::Validator positive_number() { return number_check(false); }
-CLI::Validator non_negative_number() { return number_check(true); }
 
 using nlohmann::json;
 
@@ -68,35 +53,14 @@ std::string fmt(double v, int prec = 6) {
   return s.str();
 }
 
-// Spearman rank correlation between |z0| and the settling time (not settled = +inf, ranked last).
-double spearman(const std::vector<SweepRun>& runs, double big) {
-  const std::size_t n = runs.size();
-  if (n < 3) return NAN;
-  auto ranks = [&](auto key) {
-    std::vector<std::size_t> idx(n);
-    std::iota(idx.begin(), idx.end(), 0);
-    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return key(a) < key(b); });
-    std::vector<double> rk(n);
-    for (std::size_t i = 0; i < n;) {  // average ranks for ties
-      std::size_t j = i;
-      while (j + 1 < n && key(idx[j + 1]) == key(idx[i])) ++j;
-      for (std::size_t k = i; k <= j; ++k) rk[idx[k]] = 0.5 * static_cast<double>(i + j);
-      i = j + 1;
-    }
-    return rk;
-  };
-  const auto rx = ranks([&](std::size_t k) { return runs[k].norm; });
-  const auto ry = ranks([&](std::size_t k) { return runs[k].settling_time.value_or(big); });
-  double mx = 0, my = 0;
-  for (std::size_t k = 0; k < n; ++k) mx += rx[k], my += ry[k];
-  mx /= n, my /= n;
-  double sxy = 0, sxx = 0, syy = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    sxy += (rx[k] - mx) * (ry[k] - my);
-    sxx += (rx[k] - mx) * (rx[k] - mx);
-    syy += (ry[k] - my) * (ry[k] - my);
+// Spearman rank correlation between |z0| and the settling time (not settled = big, ranked last).
+double spearman_norm_settling(const std::vector<SweepRun>& runs, double big) {
+  std::vector<double> norm, settle;
+  for (const auto& run : runs) {
+    norm.push_back(run.norm);
+    settle.push_back(run.settling_time.value_or(big));
   }
-  return (sxx > 0 && syy > 0) ? sxy / std::sqrt(sxx * syy) : NAN;
+  return spearman(norm, settle);
 }
 
 void write_sweep_csv(const std::filesystem::path& path, int r, const std::vector<SweepRun>& runs) {
@@ -151,7 +115,7 @@ json sweep_stats(const ChainScenario& sc, const BuiltLaw& law, const std::vector
   j["settling_time_min"] = conv ? json(tmin) : json(nullptr);
   j["settling_time_median"] = conv ? json(ts[ts.size() / 2]) : json(nullptr);
   j["largest_settled_norm"] = norm_max_settled;
-  const double rho = spearman(runs, 1e300);
+  const double rho = spearman_norm_settling(runs, 1e300);
   j["spearman_norm_vs_settling"] = json_or_null(rho);
   j["steps_total"] = steps;
   j["wall_time"] = wall;
