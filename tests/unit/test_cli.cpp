@@ -1,42 +1,20 @@
 // The hosm program's contract for eval/analyze/tune: JSON on stdout with 17 significant
 // digits, and for bad input one line on stderr naming the option, exit code 2, empty stdout.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
+#include "support/run_hosm.hpp"
+
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(const std::string& args) {
-  // One file per call and process: ctest runs several of these tests at once.
-  static int calls = 0;
-  const std::string errfile =
-      ::testing::TempDir() + "hosm_cli_err_" + std::to_string(::getpid()) + "_" + std::to_string(++calls) + ".txt";
-  const std::string cmd = std::string(HOSM_BINARY) + " " + args + " 2>" + errfile;
-  Result r{};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errfile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  std::remove(errfile.c_str());
-  return r;
-}
+using Result = hosm::testing::RunResult;
+Result run(const std::string& args) { return hosm::testing::run_hosm(args); }
 
 }  // namespace
 

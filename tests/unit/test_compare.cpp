@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "support/run_hosm.hpp"
 #include "compare/compare.hpp"
 
 using namespace hosm::app;
@@ -67,26 +68,8 @@ CompareScenario tiny(const std::string& ts_max = "1.0") {
   return cs;
 }
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(const std::string& args) {
-  const std::string errfile = ::testing::TempDir() + "hosm_cmp_err_" + std::to_string(::getpid()) + ".txt";
-  const std::string cmd = std::string(HOSM_BINARY) + " " + args + " 2>" + errfile;
-  Result r{};
-  FILE* p = ::popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), p)) r.out += buf.data();
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream e(errfile);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  return r;
-}
+using Result = hosm::testing::RunResult;
+Result run(const std::string& args) { return hosm::testing::run_hosm(args); }
 
 int count_lines(const std::string& s) {
   int n = 0;
