@@ -77,39 +77,30 @@ RC_GTEST_PROP(HongModifiedLaw, AgreesWithThePrintedRecursion, ()) {
   RC_ASSERT(close(h.value(c.z), V, 1e-7, 1e-200));
 }
 
-// ∇V by the reverse pass equals central differences where V is C¹ (κ ≤ 0).
-RC_GTEST_PROP(HongLaw, GradientMatchesFiniteDifferences, ()) {
-  const Case c = *hong_case(true);
-  const HongLaw h(c.r, c.kappa, c.l);
-  std::vector<double> g(c.z.size());
-  h.gradient(c.z, g);
+// ∇V by the reverse pass equals central differences (where V is C¹).
+void assert_gradient_matches_finite_differences(const Lyapunov& V, const std::vector<double>& z) {
+  std::vector<double> g(z.size());
+  V.gradient(z, g);
   double gnorm = 0;
   for (double x : g) gnorm = std::max(gnorm, std::fabs(x));
-  for (std::size_t i = 0; i < c.z.size(); ++i) {
-    auto zp = c.z, zm = c.z;
-    const double step = 1e-6 * std::max(1e-3, std::fabs(c.z[i]));
+  for (std::size_t i = 0; i < z.size(); ++i) {
+    auto zp = z, zm = z;
+    const double step = 1e-6 * std::max(1e-3, std::fabs(z[i]));
     zp[i] += step;
     zm[i] -= step;
-    const double fd = (h.value(zp) - h.value(zm)) / (2 * step);
+    const double fd = (V.value(zp) - V.value(zm)) / (2 * step);
     RC_ASSERT(std::fabs(fd - g[i]) <= 1e-4 * std::max(gnorm, 1e-12) + 1e-6 * std::fabs(g[i]));
   }
 }
 
+RC_GTEST_PROP(HongLaw, GradientMatchesFiniteDifferences, ()) {
+  const Case c = *hong_case(true);  // κ ≤ 0: V^H is C¹
+  assert_gradient_matches_finite_differences(HongLaw(c.r, c.kappa, c.l), c.z);
+}
+
 RC_GTEST_PROP(HongModifiedLaw, GradientMatchesFiniteDifferences, ()) {
   const Case c = *hong_case(true);
-  const HongModifiedLaw h(c.r, c.kappa, c.l, 1.5);
-  std::vector<double> g(c.z.size());
-  h.gradient(c.z, g);
-  double gnorm = 0;
-  for (double x : g) gnorm = std::max(gnorm, std::fabs(x));
-  for (std::size_t i = 0; i < c.z.size(); ++i) {
-    auto zp = c.z, zm = c.z;
-    const double step = 1e-6 * std::max(1e-3, std::fabs(c.z[i]));
-    zp[i] += step;
-    zm[i] -= step;
-    const double fd = (h.value(zp) - h.value(zm)) / (2 * step);
-    RC_ASSERT(std::fabs(fd - g[i]) <= 1e-4 * std::max(gnorm, 1e-12) + 1e-6 * std::fabs(g[i]));
-  }
+  assert_gradient_matches_finite_differences(HongModifiedLaw(c.r, c.kappa, c.l, 1.5), c.z);
 }
 
 // κ = 0 is the linear member of Hong's family: −l_r(z_r + l_{r−1}(z_{r−1} + ...)).
