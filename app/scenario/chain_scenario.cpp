@@ -18,12 +18,6 @@ std::string num(double v) {
   return s.str();
 }
 
-double positive(const YamlRef& node, const std::string& key, std::optional<double> dflt) {
-  const double v = node.get_double(key, dflt);
-  if (!(v > 0)) node.child(key).fail("must be > 0, got " + num(v));
-  return v;
-}
-
 void check_signal_range(ChainScenario& sc, const std::string& what, const SignalSpec& s, double lo, double hi) {
   if (s.lower() < lo - 1e-12 || s.upper() > hi + 1e-12)
     sc.warnings.push_back(what + " = " + s.describe() + " ranges over [" + num(s.lower()) + ", " + num(s.upper()) +
@@ -78,8 +72,8 @@ ChainScenario parse_chain_scenario(const YamlRef& root) {
 
   const YamlRef bounds = plant.child("bounds");
   bounds.check_keys({"gamma_m", "gamma_M", "phibar"});
-  sc.bounds.gamma_m = positive(bounds, "gamma_m", std::nullopt);
-  sc.bounds.gamma_M = positive(bounds, "gamma_M", std::nullopt);
+  sc.bounds.gamma_m = get_positive(bounds, "gamma_m", std::nullopt);
+  sc.bounds.gamma_M = get_positive(bounds, "gamma_M", std::nullopt);
   sc.bounds.phibar = bounds.get_double("phibar");
   if (sc.bounds.gamma_M < sc.bounds.gamma_m)
     bounds.child("gamma_M").fail("must be ≥ gamma_m = " + num(sc.bounds.gamma_m));
@@ -98,8 +92,8 @@ ChainScenario parse_chain_scenario(const YamlRef& root) {
   sim.check_keys({"duration", "control_period", "adaptive", "threshold", "state_limit", "stop_after_settled",
                   "late_fraction", "max_rows"});
   ChainSimOptions& o = sc.sim;
-  o.duration = positive(sim, "duration", std::nullopt);
-  o.period.base = positive(sim, "control_period", std::nullopt);
+  o.duration = get_positive(sim, "duration", std::nullopt);
+  o.period.base = get_positive(sim, "control_period", std::nullopt);
   if (o.period.base > o.duration) sim.child("control_period").fail("is longer than the duration");
   o.period.r = r;
   const auto [kfar, knear] = law_period_kappas(sc.law);
@@ -113,15 +107,15 @@ ChainScenario parse_chain_scenario(const YamlRef& root) {
     } else {
       a->check_keys({"min_period", "max_period"});
       o.period.adaptive = true;
-      o.period.min_period = positive(*a, "min_period", std::nullopt);
-      o.period.max_period = positive(*a, "max_period", std::nullopt);
+      o.period.min_period = get_positive(*a, "min_period", std::nullopt);
+      o.period.max_period = get_positive(*a, "max_period", std::nullopt);
       if (o.period.max_period < o.period.min_period)
         a->child("max_period").fail("must be ≥ min_period = " + num(o.period.min_period));
       if (o.period.max_period > o.duration) a->child("max_period").fail("is longer than the duration");
     }
   }
-  o.threshold = positive(sim, "threshold", 1e-4);
-  o.state_limit = positive(sim, "state_limit", 1e12);
+  o.threshold = get_positive(sim, "threshold", 1e-4);
+  o.state_limit = get_positive(sim, "state_limit", 1e12);
   o.stop_after_settled = sim.get_double("stop_after_settled", 0.0);
   if (o.stop_after_settled < 0) sim.child("stop_after_settled").fail("must be ≥ 0");
   o.late_fraction = sim.get_double("late_fraction", 0.9);

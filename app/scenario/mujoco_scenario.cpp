@@ -22,29 +22,17 @@ std::string num(double v) {
   return s.str();
 }
 
-double positive(const YamlRef& node, const std::string& key, std::optional<double> dflt) {
-  const double v = node.get_double(key, dflt);
-  if (!(v > 0)) node.child(key).fail("must be > 0, got " + num(v));
-  return v;
-}
-
-double non_negative(const YamlRef& node, const std::string& key, double dflt) {
-  const double v = node.get_double(key, dflt);
-  if (v < 0) node.child(key).fail("must be >= 0, got " + num(v));
-  return v;
-}
-
 const std::vector<std::string> kParamKeys = {"frictionloss", "damping", "armature", "mass", "gain"};
 
 // nominal: absent keys keep the model's value; mass and gain must stay positive.
 PlantParams parse_nominal(const std::optional<YamlRef>& node, PlantParams p) {
   if (!node) return p;
   node->check_keys(kParamKeys);
-  p.frictionloss = non_negative(*node, "frictionloss", p.frictionloss);
-  p.damping = non_negative(*node, "damping", p.damping);
-  p.armature = non_negative(*node, "armature", p.armature);
-  p.mass = positive(*node, "mass", p.mass);
-  p.gain = positive(*node, "gain", p.gain);
+  p.frictionloss = get_non_negative(*node, "frictionloss", p.frictionloss);
+  p.damping = get_non_negative(*node, "damping", p.damping);
+  p.armature = get_non_negative(*node, "armature", p.armature);
+  p.mass = get_positive(*node, "mass", p.mass);
+  p.gain = get_positive(*node, "gain", p.gain);
   return p;
 }
 
@@ -74,19 +62,19 @@ StateLimits parse_limits(const std::optional<YamlRef>& node) {
   StateLimits l;
   if (!node) return l;
   node->check_keys({"position", "velocity", "acceleration", "control"});
-  l.position = positive(*node, "position", l.position);
-  l.velocity = positive(*node, "velocity", l.velocity);
-  l.acceleration = positive(*node, "acceleration", l.acceleration);
-  l.control = positive(*node, "control", l.control);
+  l.position = get_positive(*node, "position", l.position);
+  l.velocity = get_positive(*node, "velocity", l.velocity);
+  l.acceleration = get_positive(*node, "acceleration", l.acceleration);
+  l.control = get_positive(*node, "control", l.control);
   return l;
 }
 
 PlantBounds parse_bounds(const YamlRef& node) {
   node.check_keys({"gamma_m", "gamma_M", "phibar"});
   PlantBounds b;
-  b.gamma_m = positive(node, "gamma_m", std::nullopt);
-  b.gamma_M = positive(node, "gamma_M", std::nullopt);
-  b.phibar = non_negative(node, "phibar", 0.0);
+  b.gamma_m = get_positive(node, "gamma_m", std::nullopt);
+  b.gamma_M = get_positive(node, "gamma_M", std::nullopt);
+  b.phibar = get_non_negative(node, "phibar", 0.0);
   if (b.gamma_M < b.gamma_m) node.child("gamma_M").fail("must be >= gamma_m = " + num(b.gamma_m));
   return b;
 }
@@ -106,10 +94,10 @@ void parse_sim(const YamlRef& root, MujocoScenario& sc) {
   if (!sim) return;
   sim->check_keys({"duration", "control_period", "timestep", "threshold", "record_period"});
   auto& s = sc.sim;
-  s.duration = positive(*sim, "duration", s.duration);
-  s.control_period = positive(*sim, "control_period", s.control_period);
-  s.threshold = positive(*sim, "threshold", s.threshold);
-  if (sim->has("timestep")) s.timestep = positive(*sim, "timestep", std::nullopt);
+  s.duration = get_positive(*sim, "duration", s.duration);
+  s.control_period = get_positive(*sim, "control_period", s.control_period);
+  s.threshold = get_positive(*sim, "threshold", s.threshold);
+  if (sim->has("timestep")) s.timestep = get_positive(*sim, "timestep", std::nullopt);
   if (s.timestep > 0) sc.model->opt.timestep = s.timestep;
   const double h = sc.model->opt.timestep;
   // The hold is sampled at step starts: the period has to be a whole number of steps.
@@ -118,7 +106,7 @@ void parse_sim(const YamlRef& root, MujocoScenario& sc) {
     sim->child("control_period").fail("must be a multiple of the physics timestep " + num(h) + " s");
   if (s.duration > 600) sim->child("duration").fail("at most 600 s");
   // Recorded samples are every n-th control update; the default keeps the CSV at 1 kHz.
-  s.record_period = std::max(s.control_period, sim->has("record_period") ? positive(*sim, "record_period", std::nullopt)
+  s.record_period = std::max(s.control_period, sim->has("record_period") ? get_positive(*sim, "record_period", std::nullopt)
                                                                           : s.record_period);
 }
 

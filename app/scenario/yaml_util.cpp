@@ -114,6 +114,26 @@ void YamlRef::check_keys(const std::vector<std::string>& known) const {
   }
 }
 
+namespace {
+std::string short_number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+double get_positive(const YamlRef& node, const std::string& key, std::optional<double> dflt) {
+  const double v = node.get_double(key, dflt);
+  if (!(v > 0)) node.child(key).fail("must be > 0, got " + short_number(v));
+  return v;
+}
+
+double get_non_negative(const YamlRef& node, const std::string& key, std::optional<double> dflt) {
+  const double v = node.get_double(key, dflt);
+  if (v < 0) node.child(key).fail("must be >= 0, got " + short_number(v));
+  return v;
+}
+
 YamlRef load_yaml_file(const std::string& file) {
   if (!std::filesystem::exists(file)) throw InputError(file + ": no such file");
   try {

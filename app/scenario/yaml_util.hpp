@@ -46,6 +46,10 @@ struct YamlRef {
   void check_keys(const std::vector<std::string>& known) const;
 };
 
+/// node.key as a number > 0 (or >= 0); fails naming file, line and key otherwise.
+[[nodiscard]] double get_positive(const YamlRef& node, const std::string& key, std::optional<double> dflt = {});
+[[nodiscard]] double get_non_negative(const YamlRef& node, const std::string& key, std::optional<double> dflt = {});
+
 /// Loads a YAML file; a syntax error becomes an InputError with file:line:column.
 [[nodiscard]] YamlRef load_yaml_file(const std::string& file);
 
