@@ -1,9 +1,10 @@
 // The nested signed-power construction shared by Hong's law (Theorem 2) and the modified law
 // (Theorem 3); see hong.hpp for the formulas.
 //
-// Numerics. control() is on the hot path: it works in the log domain so that each stage costs
-// one log of |z_i|, the two powers ⌊z_i⌉^{m_i}, ⌊v_{i−1}⌉^{m_i} and one log of |w_i|, with
-// log|v_i| = log l_i + q_i log|w_i| carried to the next stage (no pow, no v_i itself).
+// Numerics. control() is on the hot path: it works in base-2 logarithms so that each stage costs
+// one log2 of |z_i|, the two powers ⌊z_i⌉^{m_i}, ⌊v_{i−1}⌉^{m_i} (one exp2 each) and one log2 of
+// |w_i|, with log2|v_i| = log2 l_i + q_i log2|w_i| carried to the next stage (no pow, no v_i
+// itself), and stage 2 needs no power of z_1 when m_1 q_1 m_2 = 1 (see finalize()).
 // Finite outputs for every finite input come from the homogeneity itself: when the
 // homogeneous size ρ = max_i |z_i|^{1/p_i} is far from 1 (where powers would overflow or
 // underflow), the law is evaluated at the normalised point ζ_{1/ρ} z and scaled back by
@@ -48,6 +49,10 @@ inline double stage_W(double z, double v, double m, double aA, double aB) {
   return std::max(0.0, (az * aA - av * aB) / n - std::copysign(aB, v) * (z - v));
 }
 
+// −sign0(x) without a branch on the sign, which is random along a trajectory (only the
+// exact-zero test branches, and it is almost never taken).
+inline double neg_sign(double x) { return x == 0.0 ? 0.0 : std::copysign(1.0, -x); }
+
 }  // namespace
 
 void NestedChain::finalize() {
@@ -57,19 +62,34 @@ void NestedChain::finalize() {
   double dmax = std::max({1.0, degree_v, std::fabs(degree_u)});
   double gain_margin = 0.0;
   for (int i = 1; i <= r; ++i) {
-    log_l[ix(i)] = std::log(l[ix(i)]);
+    log2_l[ix(i)] = std::log2(l[ix(i)]);
     inv_p[ix(i)] = 1.0 / weights.p(i);
+    vq[ix(i)] = i == 1 ? m[1] * q[1] : q[ix(i)];  // t_1 = |z_1| and |w_1| = t_1^{m_1}
+    if (i >= 2) {
+      log2_k[ix(i)] = m[ix(i)] * log2_l[ix(i - 1)];
+      e[ix(i)] = vq[ix(i - 1)] * m[ix(i)];
+    }
     dmax = std::max(dmax, weights.p(i) * (m[ix(i)] + 1.0));
     if (i >= 2) gain_margin = std::max(gain_margin, m[ix(i)] * std::fabs(std::log2(l[ix(i - 1)])));
   }
+  // ⌊v_1⌉^{m_2} has degree p_2 m_2 = (m_1 q_1 m_2) p_1. For Hong's law (β_1 + 1) p_2 = β_0 + 1
+  // and m_1 q_1 = β_0 = p_2 make it exactly 1 (z_1 itself), and so does c = 1 for the modified
+  // law: then stage 2 needs no power of z_1 at all. The product is snapped to 1 when it is 1 up
+  // to rounding (a few ulp), which is how it comes out of the exponents above.
+  unit_first = r >= 2 && std::fabs(e[2] - 1.0) <= 1e-14;
+  if (unit_first) e[2] = 1.0;
+  k2 = r >= 2 ? std::pow(l[1], m[2]) : 0.0;
   // Intermediates are ~ 2^{±(size·dmax + gain_margin)}: keep them inside [2^-900, 2^900].
   safe_log2 = static_cast<int>(std::max(1.0, (900.0 - gain_margin) / (dmax + 1.0)));
 }
 
-int NestedChain::size_log2(State z, bool& all_zero) const noexcept {
+template <int R>
+int NestedChain::size_log2(const double* z, bool& all_zero) const noexcept {
+  const int n = R > 0 ? R : r;
   all_zero = true;
   double best = -1e300;
-  for (int i = 1; i <= r; ++i) {
+#pragma GCC unroll 1
+  for (int i = 1; i <= n; ++i) {
     const double zi = z[ix(i - 1)];
     if (zi == 0.0) continue;
     all_zero = false;
@@ -78,96 +98,138 @@ int NestedChain::size_log2(State z, bool& all_zero) const noexcept {
   return all_zero ? 0 : static_cast<int>(best + (best >= 0.0 ? 0.5 : -0.5));  // round, no libm call
 }
 
-double NestedChain::control_direct(const double* z) const noexcept {
-  if (linear) {  // κ = 0: v_i = −l_i (z_i − v_{i−1}), evaluated without logarithms
-    double v = 0.0;
-    for (int i = 1; i <= r; ++i) v = -l[ix(i)] * (z[ix(i - 1)] - v);
-    return v;
-  }
-  // Stage 1: v_0 = 0, so w_1 = ⌊z_1⌉^{m_1} and log|w_1| = m_1 log|z_1|.
-  double sv = -sign0(z[0]);
-  double lv = 0.0;
-  if (sv != 0.0) lv = log_l[1] + q[1] * (m[1] * std::log(std::fabs(z[0])));
-  for (int i = 2; i <= r; ++i) {
-    const double zi = z[ix(i - 1)];
-    const double mi = m[ix(i)];
-    const double A = zi == 0.0 ? 0.0 : std::copysign(std::exp(mi * std::log(std::fabs(zi))), zi);
-    const double B = sv == 0.0 ? 0.0 : sv * std::exp(mi * lv);
-    const double w = A - B;  // w_i = ⌊z_i⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}
-    sv = -sign0(w);          // v_i = −l_i ⌊w_i⌉^{q_i}
-    if (sv != 0.0) lv = log_l[ix(i)] + q[ix(i)] * std::log(std::fabs(w));
-  }
-  if (sv == 0.0) return 0.0;
-  return bounded ? sv * l[ix(r)] : sv * std::exp(lv);  // κ = −1/r: exactly ±l_r
-}
-
-double NestedChain::control(State z) const noexcept {
-  bool zero = false;
-  const int k = size_log2(z, zero);
-  if (zero) return 0.0;
-  if (k >= -safe_log2 && k <= safe_log2) return control_direct(z.data());
-  // Homogeneity: ω(z) = ρ^{deg u} ω(ζ_{1/ρ} z) with ρ = 2^k.
-  std::array<double, kMaxOrder> y{};
-  for (int i = 1; i <= r; ++i) y[ix(i - 1)] = scale_pow2(z[ix(i - 1)], -k * weights.p(i));
-  return scale_pow2(control_direct(y.data()), k * degree_u);
-}
-
-double NestedChain::evaluate_direct(const double* z, double* u, double stop_above) const noexcept {
+// One pass through the stages (z within the safe range). Only sign(v_{i−1}) and log2 t_{i−1} are
+// carried between stages, with |v_{i−1}| = l_{i−1} t_{i−1}^{vq} (t_1 = |z_1|, t_i = |w_i|), so that
+// A_i = ⌊z_i⌉^{m_i} and B_i = ⌊v_{i−1}⌉^{m_i} = sign(v_{i−1}) l_{i−1}^{m_i} t_{i−1}^{e_i} cost one
+// exp2 each and every stage one log2 (none at all for B_2 when unit_first). kWithV adds
+// V = Σ W_i^{δ_i} from the same powers (|z|^{m+1} = |z||A|, |v|^{m+1} = |v||B|), stopping early
+// once V exceeds stop_above. The u computations are the same instructions in both
+// instantiations, so evaluate() returns bit for bit the u of control().
+template <bool kWithV, int R>
+double NestedChain::pass(const double* z, double* u, double stop_above) const noexcept {
+  const int r = R > 0 ? R : this->r;  // R > 0: the order known at compile time (unrolled stages)
   double V = 0.0;
-  if (linear) {  // κ = 0: W_i = (z_i − v_{i−1})²/2 and v_i = −l_i (z_i − v_{i−1}), exactly
+  auto add_W = [&](int i, double W) {  // V += W_i^{δ_i}
+    const double d = delta[ix(i)];
+    V += d == 1.0 ? W : (W > 0.0 ? std::exp2(d * std::log2(W)) : 0.0);
+  };
+  if (linear) {  // κ = 0: v_i = −l_i (z_i − v_{i−1}) and W_i = (z_i − v_{i−1})²/2, exactly
     double v = 0.0;
+#pragma GCC unroll 1
     for (int i = 1; i <= r; ++i) {
       const double d = z[ix(i - 1)] - v;
-      V += 0.5 * d * d;
+      if constexpr (kWithV) {
+        V += 0.5 * d * d;
+        if (V > stop_above) return V;
+      }
       v = -l[ix(i)] * d;
     }
     if (u) *u = v;
     return V;
   }
-  // The stages of control_direct, plus W_i = ∫_{v_{i−1}}^{z_i} (⌊s⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}) ds
-  // from the same powers: |z|^{m+1} = |z||A| and |v|^{m+1} = |v||B| cost nothing more.
-  double sv = 0.0, lv = 0.0;  // sign and log|v_{i−1}| (sv = 0: v_{i−1} = 0)
-  for (int i = 1; i <= r; ++i) {
-    const double zi = z[ix(i - 1)], mi = m[ix(i)];
-    const double az = std::fabs(zi);
-    const double aA = zi == 0.0 ? 0.0 : std::exp(mi * std::log(az));  // |A| = |z_i|^{m_i}
-    double av = 0.0, aB = 0.0;                                          // |v_{i−1}|, |B| = |v_{i−1}|^{m_i}
-    if (sv != 0.0) {
-      av = std::exp(lv);
-      aB = std::exp(mi * lv);
-    }
-    const double A = std::copysign(aA, zi), B = sv * aB, v = sv * av;
-    const double W = stage_W(zi, v, mi, aA, aB);
-    V += delta[ix(i)] == 1.0 ? W : (W > 0.0 ? std::exp(delta[ix(i)] * std::log(W)) : 0.0);  // Σ W_i^{δ_i}
+  // Stage 1: v_0 = 0, w_1 = ⌊z_1⌉^{m_1}, v_1 = −l_1 ⌊w_1⌉^{q_1}.
+  const double z1 = z[0];
+  double sv = neg_sign(z1);  // sign(v_1)
+  double lt = 0.0;         // log2 t_1 = log2|z_1|
+  if (sv != 0.0 && (kWithV || r == 1 || !unit_first)) lt = std::log2(std::fabs(z1));
+  if constexpr (kWithV) {
+    const double aA = sv == 0.0 ? 0.0 : std::exp2(m[1] * lt);
+    add_W(1, stage_W(z1, 0.0, m[1], aA, 0.0));
     if (V > stop_above) return V;  // every W_i ≥ 0: V already exceeds the caller's level
-    if (i == 1) {  // as in control_direct, so that u is bit-identical to control()
-      sv = -sign0(zi);
-      if (sv != 0.0) lv = log_l[1] + q[1] * (mi * std::log(az));
-      continue;
-    }
-    const double w = A - B;
-    sv = -sign0(w);
-    if (sv != 0.0) lv = log_l[ix(i)] + q[ix(i)] * std::log(std::fabs(w));
   }
-  if (u) *u = sv == 0.0 ? 0.0 : (bounded ? sv * l[ix(r)] : sv * std::exp(lv));
-  return V;
+  std::array<double, (R > 0 ? R : kMaxOrder) + 1> pz;  // |z_i|^{m_i}: independent of the chain, computed first
+#pragma GCC unroll 1
+  for (int i = 2; i <= r; ++i) {
+    const double zi = z[ix(i - 1)];
+    pz[ix(i)] = zi == 0.0 ? 0.0 : std::exp2(m[ix(i)] * std::log2(std::fabs(zi)));  // |z_i|^{m_i}
+  }
+#pragma GCC unroll 1
+  for (int i = 2; i <= r; ++i) {
+    const double zi = z[ix(i - 1)], mi = m[ix(i)];
+    const double aA = pz[ix(i)];
+    double aB = 0.0;                                                                 // |v_{i−1}|^{m_i}
+    if (sv != 0.0) aB = (i == 2 && unit_first) ? k2 * std::fabs(z1) : std::exp2(log2_k[ix(i)] + e[ix(i)] * lt);
+    const double A = std::copysign(aA, zi), B = sv * aB;
+    if constexpr (kWithV) {
+      const double av = sv == 0.0 ? 0.0 : std::exp2(log2_l[ix(i - 1)] + vq[ix(i - 1)] * lt);  // |v_{i−1}|
+      add_W(i, stage_W(zi, sv * av, mi, aA, aB));
+      if (V > stop_above) return V;
+    }
+    const double w = A - B;  // w_i = ⌊z_i⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}
+    sv = neg_sign(w);        // v_i = −l_i ⌊w_i⌉^{q_i}
+    if (sv != 0.0) lt = std::log2(std::fabs(w));
+  }
+  if (u) *u = sv == 0.0 ? 0.0 : (bounded ? sv * l[ix(r)] : sv * std::exp2(log2_l[ix(r)] + vq[ix(r)] * lt));
+  return V;  // (κ = −1/r: u = ±l_r exactly)
 }
 
-double NestedChain::evaluate(State z, double* u, double stop_above) const noexcept {
+template <int R>
+double NestedChain::control_r(const double* z) const noexcept {
   bool zero = false;
-  const int k = size_log2(z, zero);
+  const int k = size_log2<R>(z, zero);
+  if (zero) return 0.0;
+  if (k < -safe_log2 || k > safe_log2) return control_scaled(z, k);
+  double u = 0.0;
+  (void)pass<false, R>(z, &u, INFINITY);
+  return u;
+}
+
+double NestedChain::control_scaled(const double* z, int k) const noexcept {
+  // Homogeneity: ω(z) = ρ^{deg u} ω(ζ_{1/ρ} z) with ρ = 2^k.
+  std::array<double, kMaxOrder> y{};
+  for (int i = 1; i <= r; ++i) y[ix(i - 1)] = scale_pow2(z[ix(i - 1)], -k * weights.p(i));
+  double u = 0.0;
+  (void)pass<false, 0>(y.data(), &u, INFINITY);
+  return scale_pow2(u, k * degree_u);
+}
+
+template <int R>
+double NestedChain::evaluate_r(const double* z, double* u, double stop_above) const noexcept {
+  bool zero = false;
+  const int k = size_log2<R>(z, zero);
   if (zero) {
     if (u) *u = 0.0;
     return 0.0;
   }
-  if (k >= -safe_log2 && k <= safe_log2) return evaluate_direct(z.data(), u, stop_above);
+  if (k < -safe_log2 || k > safe_log2) return evaluate_scaled(z, k, u);
+  return pass<true, R>(z, u, stop_above);
+}
+
+double NestedChain::evaluate_scaled(const double* z, int k, double* u) const noexcept {
   // Homogeneity: V(z) = ρ^{deg V} V(ζ_{1/ρ} z), ω(z) = ρ^{deg u} ω(ζ_{1/ρ} z), ρ = 2^k.
   std::array<double, kMaxOrder> y{};
   for (int i = 1; i <= r; ++i) y[ix(i - 1)] = scale_pow2(z[ix(i - 1)], -k * weights.p(i));
-  const double V = evaluate_direct(y.data(), u, INFINITY);  // (no early stop on this rare path)
+  const double V = pass<true, 0>(y.data(), u, INFINITY);  // (no early stop on this rare path)
   if (u) *u = scale_pow2(*u, k * degree_u);
   return scale_pow2(V, k * degree_v);
 }
+
+// The orders people use get their own unrolled instantiation; the rest share the generic loop.
+#define HOSM_BY_ORDER(CALL)         \
+  switch (r) {                      \
+    case 1: return CALL(1);         \
+    case 2: return CALL(2);         \
+    case 3: return CALL(3);         \
+    case 4: return CALL(4);         \
+    case 5: return CALL(5);         \
+    case 6: return CALL(6);         \
+    case 7: return CALL(7);         \
+    case 8: return CALL(8);         \
+    default: return CALL(0);        \
+  }
+
+double NestedChain::control(State z) const noexcept {
+#define HOSM_CONTROL(R) control_r<R>(z.data())
+  HOSM_BY_ORDER(HOSM_CONTROL)
+#undef HOSM_CONTROL
+}
+
+double NestedChain::evaluate(State z, double* u, double stop_above) const noexcept {
+#define HOSM_EVALUATE(R) evaluate_r<R>(z.data(), u, stop_above)
+  HOSM_BY_ORDER(HOSM_EVALUATE)
+#undef HOSM_EVALUATE
+}
+#undef HOSM_BY_ORDER
 
 void NestedChain::gradient(State z, std::span<double> grad) const noexcept {
   // Forward pass: w_i, v_i, W_i and d_i = ∂(W_i^{δ_i})/∂W_i.

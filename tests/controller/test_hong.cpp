@@ -26,8 +26,10 @@ struct Case {
   std::vector<double> l, z;
 };
 
+// r up to 12: orders 1..8 run unrolled instantiations of the stage loop, larger ones the
+// generic loop, and both must agree with the paper's recursion.
 rc::Gen<Case> hong_case(bool nonpositive_kappa = false) {
-  return rc::gen::mapcat(rc::gen::inRange(1, 9), [=](int r) {
+  return rc::gen::mapcat(rc::gen::inRange(1, 13), [=](int r) {
     return rc::gen::apply(
         [r](double k, std::vector<double> l, std::vector<double> z) { return Case{r, k, l, z}; },
         uniform(-1.0 / r, nonpositive_kappa ? 0.0 : 1.0 / r), hosm::testing::gains(r), hosm::testing::state(r));
@@ -227,17 +229,30 @@ TEST(HongLaw, LyapunovAccurateNearTheSlidingSurfaces) {
 }
 
 // One pass for V and u (used by the switched laws) gives the same u as control() and the
-// same V as value() computed alone.
+// same V as value() computed alone: for c = 1, where stage 2 needs no power of z_1, and for
+// another c; and for Hong's law, where that shortcut always applies.
 RC_GTEST_PROP(HongModifiedLaw, FusedEvaluationMatches, ()) {
   const Case c = *hong_case(true);
-  const HongModifiedLaw h(c.r, c.kappa, c.l, 1.3);
+  const double cc = *rc::gen::element(1.0, 1.3);
+  const HongModifiedLaw h(c.r, c.kappa, c.l, cc);
   double u = 0.0;
   const double V = h.value_with_control(c.z, &u);
   RC_ASSERT(u == h.control(c.z));
   RC_ASSERT(V == h.value(c.z));
   double V_ref = 0;
-  (void)reference::hm(c.z, c.kappa, c.l, 1.3, &V_ref);
+  const double u_ref = reference::hm(c.z, c.kappa, c.l, cc, &V_ref);
   RC_ASSERT(close(V, V_ref, 1e-7, 1e-200));
+  RC_ASSERT(close(u, u_ref, 1e-9, 1e-200));
+}
+
+RC_GTEST_PROP(HongLaw, FusedEvaluationMatches, ()) {
+  const Case c = *hong_case();
+  const HongLaw h(c.r, c.kappa, c.l);
+  double u = 0.0;
+  const double V = h.value_with_control(c.z, &u);
+  RC_ASSERT(u == h.control(c.z));
+  RC_ASSERT(V == h.value(c.z));
+  RC_ASSERT(close(V, reference::hong_V(c.z, c.kappa, c.l), 1e-7, 1e-200));
 }
 
 // Definition 6: Γ_{i,c}(ζ_ε z) = ε Γ_{i,c}(z), for every i ≤ r and c ≥ max p_j.

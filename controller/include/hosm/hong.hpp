@@ -27,8 +27,13 @@ struct NestedChain {
   double degree_u = 0.0;                      // homogeneity degree of u (= p_{r+1})
   double degree_v = 0.0;                      // homogeneity degree of V
   // Fast-path data (precomputed at construction, see nested.cpp).
-  std::array<double, kMaxOrder + 1> log_l{};
+  std::array<double, kMaxOrder + 1> log2_l{};  // log2 l_i
+  std::array<double, kMaxOrder + 1> log2_k{};  // log2 of l_{i−1}^{m_i}, the gain inside B_i
+  std::array<double, kMaxOrder + 1> vq{};      // |v_i| = l_i t_i^{vq_i}, t_1 = |z_1|, t_i = |w_i| (i ≥ 2)
+  std::array<double, kMaxOrder + 1> e{};       // |B_i| = |v_{i−1}|^{m_i} = l_{i−1}^{m_i} t_{i−1}^{e_i}
   std::array<double, kMaxOrder + 1> inv_p{};
+  double k2 = 0.0;          // l_1^{m_2}
+  bool unit_first = false;  // m_1 q_1 m_2 = 1: B_2 = −l_1^{m_2} z_1 exactly (Hong's law, and c = 1)
   bool bounded = false;  // κ = −1/r: u = ±l_r (degree 0)
   bool linear = false;  // κ = 0: every power is 1 and the law is exactly linear
   int safe_log2 = 0;  // |log2 of the homogeneous size| below which no intermediate overflows
@@ -46,9 +51,16 @@ struct NestedChain {
   void finalize();  // fills the fast-path data; called by the law constructors
 
  private:
-  [[nodiscard]] double control_direct(const double* z) const noexcept;
-  [[nodiscard]] double evaluate_direct(const double* z, double* u, double stop_above) const noexcept;
-  [[nodiscard]] int size_log2(State z, bool& all_zero) const noexcept;
+  template <bool kWithV, int R>
+  [[nodiscard]] double pass(const double* z, double* u, double stop_above) const noexcept;
+  template <int R>
+  [[nodiscard]] double control_r(const double* z) const noexcept;
+  template <int R>
+  [[nodiscard]] double evaluate_r(const double* z, double* u, double stop_above) const noexcept;
+  [[nodiscard]] double control_scaled(const double* z, int k) const noexcept;
+  [[nodiscard]] double evaluate_scaled(const double* z, int k, double* u) const noexcept;
+  template <int R>
+  [[nodiscard]] int size_log2(const double* z, bool& all_zero) const noexcept;
 };
 
 /// Hong's law ω^H_κ, κ ∈ [−1/r, 1/r] (Theorem 2), with β_0 = p_2, (β_i + 1) p_{i+1} = β_0 + 1.
