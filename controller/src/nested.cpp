@@ -11,7 +11,9 @@
 // ρ^{deg} (ω(ζ_ρ y) = ρ^{p_r+κ} ω(y)), clamping to ±DBL_MAX only when the true value is
 // beyond the largest double.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "hosm/detail/numeric.hpp"
 #include "hosm/hong.hpp"
@@ -81,21 +83,39 @@ void NestedChain::finalize() {
   k2 = r >= 2 ? std::pow(l[1], m[2]) : 0.0;
   // Intermediates are ~ 2^{±(size·dmax + gain_margin)}: keep them inside [2^-900, 2^900].
   safe_log2 = static_cast<int>(std::max(1.0, (900.0 - gain_margin) / (dmax + 1.0)));
+  for (int i = 1; i <= r; ++i) {  // biased exponents of z_i with |log2|z_i|| ≤ safe_log2 · p_i
+    const int half = static_cast<int>(std::floor(safe_log2 * weights.p(i)));
+    exp_lo[ix(i)] = static_cast<std::uint32_t>(1023 - half);
+    exp_span[ix(i)] = static_cast<std::uint32_t>(2 * half);
+  }
 }
 
-template <int R>
 int NestedChain::size_log2(const double* z, bool& all_zero) const noexcept {
-  const int n = R > 0 ? R : r;
   all_zero = true;
   double best = -1e300;
-#pragma GCC unroll 1
-  for (int i = 1; i <= n; ++i) {
+  for (int i = 1; i <= r; ++i) {
     const double zi = z[ix(i - 1)];
     if (zi == 0.0) continue;
     all_zero = false;
     best = std::max(best, exponent_of(zi) * inv_p[ix(i)]);
   }
   return all_zero ? 0 : static_cast<int>(best + (best >= 0.0 ? 0.5 : -0.5));  // round, no libm call
+}
+
+// The hot-path test for "no intermediate can overflow or underflow", on the biased exponent
+// bits alone (no conversion, no branch per entry): every |z_i| within 2^{±safe_log2·p_i}.
+// That implies the homogeneous size is within 2^{±safe_log2}, the condition finalize()
+// derives. Zeros, subnormals and entries far from the rest fail it and take the exact path
+// (control_scaled / evaluate_scaled), which measures the size itself.
+template <int R>
+bool NestedChain::in_safe_range(const double* z) const noexcept {
+  const int n = R > 0 ? R : r;
+  bool ok = true;
+  for (int i = 1; i <= n; ++i) {
+    const auto e = static_cast<std::uint32_t>(std::bit_cast<std::uint64_t>(z[ix(i - 1)]) >> 52) & 0x7ffu;
+    ok &= e - exp_lo[ix(i)] <= exp_span[ix(i)];
+  }
+  return ok;
 }
 
 // One pass through the stages (z within the safe range). Only sign(v_{i−1}) and log2 t_{i−1} are
@@ -165,16 +185,21 @@ double NestedChain::pass(const double* z, double* u, double stop_above) const no
 
 template <int R>
 double NestedChain::control_r(const double* z) const noexcept {
-  bool zero = false;
-  const int k = size_log2<R>(z, zero);
-  if (zero) return 0.0;
-  if (k < -safe_log2 || k > safe_log2) return control_scaled(z, k);
+  if (!in_safe_range<R>(z)) return control_scaled(z);
   double u = 0.0;
   (void)pass<false, R>(z, &u, INFINITY);
   return u;
 }
 
-double NestedChain::control_scaled(const double* z, int k) const noexcept {
+double NestedChain::control_scaled(const double* z) const noexcept {
+  bool zero = false;
+  const int k = size_log2(z, zero);
+  if (zero) return 0.0;
+  if (k >= -safe_log2 && k <= safe_log2) {  // (rounding put it just inside)
+    double u = 0.0;
+    (void)pass<false, 0>(z, &u, INFINITY);
+    return u;
+  }
   // Homogeneity: ω(z) = ρ^{deg u} ω(ζ_{1/ρ} z) with ρ = 2^k.
   std::array<double, kMaxOrder> y{};
   for (int i = 1; i <= r; ++i) y[ix(i - 1)] = scale_pow2(z[ix(i - 1)], -k * weights.p(i));
@@ -185,17 +210,18 @@ double NestedChain::control_scaled(const double* z, int k) const noexcept {
 
 template <int R>
 double NestedChain::evaluate_r(const double* z, double* u, double stop_above) const noexcept {
+  if (!in_safe_range<R>(z)) return evaluate_scaled(z, u, stop_above);
+  return pass<true, R>(z, u, stop_above);
+}
+
+double NestedChain::evaluate_scaled(const double* z, double* u, double stop_above) const noexcept {
   bool zero = false;
-  const int k = size_log2<R>(z, zero);
+  const int k = size_log2(z, zero);
   if (zero) {
     if (u) *u = 0.0;
     return 0.0;
   }
-  if (k < -safe_log2 || k > safe_log2) return evaluate_scaled(z, k, u);
-  return pass<true, R>(z, u, stop_above);
-}
-
-double NestedChain::evaluate_scaled(const double* z, int k, double* u) const noexcept {
+  if (k >= -safe_log2 && k <= safe_log2) return pass<true, 0>(z, u, stop_above);  // (rounding put it just inside)
   // Homogeneity: V(z) = ρ^{deg V} V(ζ_{1/ρ} z), ω(z) = ρ^{deg u} ω(ζ_{1/ρ} z), ρ = 2^k.
   std::array<double, kMaxOrder> y{};
   for (int i = 1; i <= r; ++i) y[ix(i - 1)] = scale_pow2(z[ix(i - 1)], -k * weights.p(i));

@@ -69,6 +69,24 @@ RC_GTEST_PROP(HongLaw, AgreesWithThePrintedRecursion, ()) {
   RC_ASSERT(close(h.value(c.z), reference::hong_V(c.z, c.kappa, c.l), 1e-7, 1e-200));
 }
 
+// Entries that are exactly zero (they always take the exact path past the fast range test)
+// or much smaller than the rest (a velocity crossing zero): still the paper's recursion.
+// (1e-12, not smaller: the term-by-term reference itself underflows for tinier entries.)
+RC_GTEST_PROP(HongLaw, AgreesWithThePrintedRecursionWithZeroAndTinyEntries, ()) {
+  Case c = *hong_case();
+  for (auto& x : c.z) {
+    const int pick = *rc::gen::inRange(0, 4);
+    if (pick == 0) x = 0.0;
+    if (pick == 1) x *= 1e-12;
+  }
+  const HongLaw h(c.r, c.kappa, c.l);
+  double u = 0.0;
+  const double V = h.value_with_control(c.z, &u);
+  RC_ASSERT(u == h.control(c.z));
+  RC_ASSERT(close(u, reference::hong(c.z, c.kappa, c.l), 1e-9, 1e-200));
+  RC_ASSERT(close(V, reference::hong_V(c.z, c.kappa, c.l), 1e-7, 1e-200));
+}
+
 RC_GTEST_PROP(HongModifiedLaw, AgreesWithThePrintedRecursion, ()) {
   const Case c = *hong_case(true);
   const double cc = *uniform(1.0, 4.0);

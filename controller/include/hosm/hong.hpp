@@ -8,6 +8,7 @@
 // with, for Hong,  m_i = β_{i−1}, q_i = (p_i+κ)/(p_i β_{i−1}), δ_i = 1, and for the modified
 // law  m_i = c/p_i, q_i = (p_i+κ)/c, δ_i = (c+1)/(c+p_i).
 #include <array>
+#include <cstdint>
 #include <span>
 #include <string>
 
@@ -36,6 +37,7 @@ struct NestedChain {
   bool unit_first = false;  // m_1 q_1 m_2 = 1: B_2 = −l_1^{m_2} z_1 exactly (Hong's law, and c = 1)
   bool bounded = false;  // κ = −1/r: u = ±l_r (degree 0)
   bool linear = false;  // κ = 0: every power is 1 and the law is exactly linear
+  std::array<std::uint32_t, kMaxOrder + 1> exp_lo{}, exp_span{};  // fast range test per z_i
   int safe_log2 = 0;  // |log2 of the homogeneous size| below which no intermediate overflows
 
   /// u = v_r (fast, no allocation, finite for every finite z).
@@ -57,9 +59,10 @@ struct NestedChain {
   [[nodiscard]] double control_r(const double* z) const noexcept;
   template <int R>
   [[nodiscard]] double evaluate_r(const double* z, double* u, double stop_above) const noexcept;
-  [[nodiscard]] double control_scaled(const double* z, int k) const noexcept;
-  [[nodiscard]] double evaluate_scaled(const double* z, int k, double* u) const noexcept;
+  [[nodiscard]] double control_scaled(const double* z) const noexcept;
+  [[nodiscard]] double evaluate_scaled(const double* z, double* u, double stop_above) const noexcept;
   template <int R>
+  [[nodiscard]] bool in_safe_range(const double* z) const noexcept;
   [[nodiscard]] int size_log2(const double* z, bool& all_zero) const noexcept;
 };
 
