@@ -96,17 +96,21 @@ void ControlledRun::on_control(mjData* d) noexcept {
     double z[kMaxOrder];
     read_z(d, z);
     const State zs(z, static_cast<std::size_t>(lay_.order));
-    u_ = cfg_.law->control(zs);
     while (static_cast<double>(next_k_) * period <= d->time + 1e-9 * period) ++next_k_;
-    // V and the active branch cost as much as the law itself: only for recorded samples.
     if (evaluations_++ % cfg_.record_every == 0) {
+      // A recorded sample: u, V and the active branch from one pass of the law (the same u
+      // as control()); V from the Lyapunov function only for laws that compute none.
+      const Evaluation e = cfg_.law->evaluate(zs);
+      u_ = e.u;
       Sample s;
       s.t = d->time;
       s.z.assign(z, z + lay_.order);
       s.u = u_;
-      s.V = cfg_.lyapunov != nullptr ? cfg_.lyapunov->value(zs) : NAN;
-      s.active = cfg_.switched ? cfg_.law->active_branch(zs) : 0;
+      s.V = cfg_.lyapunov == nullptr ? NAN : (std::isnan(e.V) ? cfg_.lyapunov->value(zs) : e.V);
+      s.active = cfg_.switched ? e.branch : 0;
       traj_.samples.push_back(std::move(s));
+    } else {
+      u_ = cfg_.law->control(zs);
     }
     for (int i = 0; i < lay_.order; ++i) {
       if (!std::isfinite(z[i])) {

@@ -24,7 +24,7 @@ namespace hosm::app {
 
 struct ControlConfig {
   const Law* law = nullptr;            // must outlive the run
-  const Lyapunov* lyapunov = nullptr;  // optional: recorded as V
+  const Lyapunov* lyapunov = nullptr;  // optional: recorded as V; must be the law's own (Law::evaluate)
   bool switched = false;               // record the active branch
   double period = 1e-3;                // control period [s]
   int record_every = 1;                // record one sample (with V and the branch) every n updates

@@ -32,6 +32,15 @@ int TimeRescaledLaw::active_branch(State z) const noexcept {
   return base_->active_branch(State(y.data(), z.size()));
 }
 
+Evaluation TimeRescaledLaw::evaluate(State z) const noexcept {
+  std::array<double, kMaxOrder> y{};
+  rescale_state(z, std::span<double>(y.data(), z.size()));
+  Evaluation e = base_->evaluate(State(y.data(), z.size()));
+  const double u = tau_r_ * e.u;  // as control()
+  e.u = std::isfinite(u) ? u : std::copysign(DBL_MAX, u);
+  return e;
+}
+
 std::string TimeRescaledLaw::describe() const {
   std::ostringstream s;
   s << "rescaled(tau=" << tau_ << ") " << base_->describe();
@@ -42,19 +51,20 @@ TimeRescaledLyapunov::TimeRescaledLyapunov(std::shared_ptr<const Lyapunov> base,
     : base_(std::move(base)), tau_(tau) {
   if (!base_) throw std::invalid_argument("rescale: no base Lyapunov function");
   if (!std::isfinite(tau) || !(tau > 0.0)) throw std::invalid_argument("tau: must be positive and finite");
+  for (int i = 1; i <= base_->order(); ++i) inv_pow_[static_cast<std::size_t>(i)] = std::pow(tau, 1 - i);
 }
 
 double TimeRescaledLyapunov::value(State z) const noexcept {
   std::array<double, kMaxOrder> y{};
-  for (std::size_t i = 0; i < z.size(); ++i) y[i] = z[i] * std::pow(tau_, -static_cast<double>(i));
+  for (std::size_t i = 0; i < z.size(); ++i) y[i] = z[i] * inv_pow_[i + 1];  // z̄_i = τ^{1−i} z_i
   return base_->value(State(y.data(), z.size()));
 }
 
 void TimeRescaledLyapunov::gradient(State z, std::span<double> grad) const noexcept {
   std::array<double, kMaxOrder> y{};
-  for (std::size_t i = 0; i < z.size(); ++i) y[i] = z[i] * std::pow(tau_, -static_cast<double>(i));
+  for (std::size_t i = 0; i < z.size(); ++i) y[i] = z[i] * inv_pow_[i + 1];
   base_->gradient(State(y.data(), z.size()), grad);
-  for (std::size_t i = 0; i < z.size(); ++i) grad[i] *= std::pow(tau_, -static_cast<double>(i));
+  for (std::size_t i = 0; i < z.size(); ++i) grad[i] *= inv_pow_[i + 1];
 }
 
 }  // namespace hosm

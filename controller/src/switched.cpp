@@ -29,6 +29,16 @@ double SwitchedLaw::control(State z) const noexcept {
   return active_branch(z) == 1 ? inner_->control(z) : outer_->control(z);
 }
 
+Evaluation SwitchedLaw::evaluate(State z) const noexcept {
+  Evaluation e;
+  double u_inner = 0.0;
+  const bool paired = switching_->paired_law() == inner_.get();
+  e.V = paired ? switching_->value_with_control(z, &u_inner) : switching_->value(z);  // no early stop: V is wanted
+  e.branch = e.V <= level_ ? 1 : 0;
+  e.u = e.branch == 1 ? (paired ? u_inner : inner_->control(z)) : outer_->control(z);
+  return e;
+}
+
 std::string SwitchedLaw::describe() const {
   std::ostringstream s;
   s << label_ << ": [" << outer_->describe() << "] while V > " << level_ << ", then [" << inner_->describe() << "]";

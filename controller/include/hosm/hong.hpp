@@ -81,6 +81,11 @@ class HongLaw final : public Law, public Lyapunov {
     return chain_.evaluate(z, u, stop_above);
   }
   [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
+  [[nodiscard]] Evaluation evaluate(State z) const noexcept override {
+    Evaluation e;
+    e.V = chain_.evaluate(z, &e.u);
+    return e;
+  }
   void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
   /// deg V^H = 2 + κ; V̇ ≤ −C V^{(2+2κ)/(2+κ)} (Theorem 2).
   [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }
@@ -111,6 +116,11 @@ class HongModifiedLaw final : public Law, public Lyapunov {
     return chain_.evaluate(z, u, stop_above);
   }
   [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
+  [[nodiscard]] Evaluation evaluate(State z) const noexcept override {
+    Evaluation e;
+    e.V = chain_.evaluate(z, &e.u);
+    return e;
+  }
   void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
   /// deg V̄ = c + 1; V̇ ≤ −C V̄^{(c+1+κ)/(c+1)} (Theorem 3).
   [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }

@@ -17,6 +17,13 @@ inline constexpr int kMaxOrder = 16;
 
 using State = std::span<const double>;
 
+/// One evaluation with what a recorder wants besides u (see Law::evaluate).
+struct Evaluation {
+  double u = 0.0;
+  double V = NAN;   // the law's own Lyapunov (or switching) function at z; NaN if it computes none
+  int branch = 0;   // active_branch(z)
+};
+
 class Law {
  public:
   virtual ~Law() = default;
@@ -29,6 +36,11 @@ class Law {
   /// For switched laws: which branch is active at z (0 = the far/outer law, 1 = the near/inner
   /// law). Plain laws always return 0.
   [[nodiscard]] virtual int active_branch(State /*z*/) const noexcept { return 0; }
+  /// u = control(z) (bit for bit), with V and active_branch(z) where the law computes them on
+  /// the way, from one pass: what a recorder needs at each recorded sample. V is the function
+  /// the law is built around (V^H, V̄, a switched law's switching function, rescaled like the
+  /// law); laws that compute none report NaN and the caller evaluates its own.
+  [[nodiscard]] virtual Evaluation evaluate(State z) const noexcept { return {control(z), NAN, active_branch(z)}; }
 };
 
 /// A Lyapunov function attached to a law (the paper's V^H, V̄, or a quadratic for linear

@@ -18,6 +18,8 @@ class TimeRescaledLaw final : public Law {
   [[nodiscard]] double control(State z) const noexcept override;
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] int active_branch(State z) const noexcept override;
+  /// V as TimeRescaledLyapunov reports it: V(z̄).
+  [[nodiscard]] Evaluation evaluate(State z) const noexcept override;
   [[nodiscard]] double tau() const noexcept { return tau_; }
   /// z̄_i = τ^{1−i} z_i.
   void rescale_state(State z, std::span<double> out) const noexcept;
@@ -40,6 +42,7 @@ class TimeRescaledLyapunov final : public Lyapunov {
  private:
   std::shared_ptr<const Lyapunov> base_;
   double tau_;
+  std::array<double, kMaxOrder + 1> inv_pow_{};  // τ^{1−i}
 };
 
 }  // namespace hosm

@@ -27,6 +27,11 @@ class RobustLaw final : public Law {
   [[nodiscard]] double control(State z) const noexcept override;
   [[nodiscard]] std::string describe() const override;
   [[nodiscard]] int active_branch(State z) const noexcept override { return nominal_->active_branch(z); }
+  [[nodiscard]] Evaluation evaluate(State z) const noexcept override {
+    Evaluation e = nominal_->evaluate(z);
+    e.u = from_nominal(e.u);
+    return e;
+  }
 
   [[nodiscard]] const Law& nominal() const noexcept { return *nominal_; }
   [[nodiscard]] const PlantBounds& bounds() const noexcept { return bounds_; }

@@ -23,6 +23,8 @@ class SwitchedLaw final : public Law {
   [[nodiscard]] std::string describe() const override;
   /// 0 while the outer law acts, 1 inside {V_switch ≤ level}.
   [[nodiscard]] int active_branch(State z) const noexcept override;
+  /// u, the switching function V and the branch from one pass when V is the inner law's own.
+  [[nodiscard]] Evaluation evaluate(State z) const noexcept override;
 
   [[nodiscard]] const Law& outer() const noexcept { return *outer_; }
   [[nodiscard]] const Law& inner() const noexcept { return *inner_; }
