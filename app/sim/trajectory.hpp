@@ -1,16 +1,50 @@
 #pragma once
 // A recorded run: samples of (t, z_1..z_r, u, V, active branch), shared by the perturbed-chain
 // simulator and the MuJoCo plants, and the measurements every report is built from.
+#include <algorithm>
+#include <array>
+#include <cstddef>
 #include <filesystem>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "hosm/law.hpp"
+
 namespace hosm::app {
+
+/// z_1..z_r of one sample, stored inline: recording a sample inside the MuJoCo control
+/// callback allocates nothing (a std::vector here cost a malloc and a free per sample).
+class SampleState {
+ public:
+  SampleState() = default;
+  SampleState(std::initializer_list<double> v) { assign(v.begin(), v.end()); }
+  void assign(const double* first, const double* last) {
+    n_ = std::min(static_cast<std::size_t>(last - first), v_.size());
+    std::copy(first, first + n_, v_.begin());
+  }
+  void resize(std::size_t n) { n_ = std::min(n, v_.size()); }
+  [[nodiscard]] std::size_t size() const { return n_; }
+  [[nodiscard]] bool empty() const { return n_ == 0; }
+  [[nodiscard]] double* data() { return v_.data(); }
+  [[nodiscard]] const double* data() const { return v_.data(); }
+  [[nodiscard]] const double* begin() const { return v_.data(); }
+  [[nodiscard]] const double* end() const { return v_.data() + n_; }
+  double& operator[](std::size_t i) { return v_[i]; }
+  double operator[](std::size_t i) const { return v_[i]; }
+  friend bool operator==(const SampleState& a, const SampleState& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end());
+  }
+
+ private:
+  std::array<double, kMaxOrder> v_{};
+  std::size_t n_ = 0;
+};
 
 struct Sample {
   double t = 0;
-  std::vector<double> z;  // z_1..z_r (for a physical plant: s, ṡ, ... relative to the reference)
+  SampleState z;  // z_1..z_r (for a physical plant: s, ṡ, ... relative to the reference)
   double u = 0;           // the control the law produced (held over the control period)
   double V = 0;           // the law's Lyapunov function (NaN where it has none)
   int active = 0;         // switched laws: 0 outer/far law, 1 inner/near law

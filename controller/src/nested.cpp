@@ -150,13 +150,21 @@ double NestedChain::pass(const double* z, double* u, double stop_above) const no
   // Stage 1: v_0 = 0, w_1 = ⌊z_1⌉^{m_1}, v_1 = −l_1 ⌊w_1⌉^{q_1}.
   const double z1 = z[0];
   double sv = neg_sign(z1);  // sign(v_1)
-  double lt = 0.0;         // log2 t_1 = log2|z_1|
-  if (sv != 0.0 && (kWithV || r == 1 || !unit_first)) lt = std::log2(std::fabs(z1));
-  if constexpr (kWithV) {
-    const double aA = sv == 0.0 ? 0.0 : std::exp2(m[1] * lt);
+  double lt = 0.0;  // log2 t_1 = log2|z_1|, computed only where needed
+  bool have_lt = false;
+  if constexpr (kWithV) {  // W_1 = |z_1|^{m_1+1}/(m_1+1); m_1 = c = 1 (the usual modified law) needs no power
+    double aA = 0.0;
+    if (sv != 0.0 && m[1] == 1.0) {
+      aA = std::fabs(z1);
+    } else if (sv != 0.0) {
+      lt = std::log2(std::fabs(z1));
+      have_lt = true;
+      aA = std::exp2(m[1] * lt);
+    }
     add_W(1, stage_W(z1, 0.0, m[1], aA, 0.0));
     if (V > stop_above) return V;  // every W_i ≥ 0: V already exceeds the caller's level
   }
+  if (sv != 0.0 && !have_lt && (kWithV || r == 1 || !unit_first)) lt = std::log2(std::fabs(z1));
   std::array<double, (R > 0 ? R : kMaxOrder) + 1> pz;  // |z_i|^{m_i}: independent of the chain, computed first
 #pragma GCC unroll 1
   for (int i = 2; i <= r; ++i) {

@@ -15,8 +15,7 @@ TimeRescaledLaw::TimeRescaledLaw(std::shared_ptr<const Law> base, double tau) : 
 }
 
 void TimeRescaledLaw::rescale_state(State z, std::span<double> out) const noexcept {
-  for (int i = 1; i <= base_->order(); ++i)  // z̄_i = τ^{1−i} z_i
-    out[static_cast<std::size_t>(i - 1)] = z[static_cast<std::size_t>(i - 1)] * inv_pow_[static_cast<std::size_t>(i)];
+  for (std::size_t i = 0; i < z.size(); ++i) out[i] = z[i] * inv_pow_[i + 1];  // z̄_i = τ^{1−i} z_i
 }
 
 double TimeRescaledLaw::control(State z) const noexcept {
