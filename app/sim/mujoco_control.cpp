@@ -97,7 +97,9 @@ void ControlledRun::on_control(mjData* d) noexcept {
     read_z(d, z);
     const State zs(z, static_cast<std::size_t>(lay_.order));
     while (static_cast<double>(next_k_) * period <= d->time + 1e-9 * period) ++next_k_;
-    if (evaluations_++ % cfg_.record_every == 0) {
+    ++evaluations_;
+    if (--until_record_ == 0) {
+      until_record_ = cfg_.record_every;
       // A recorded sample: u, V and the active branch from one pass of the law (the same u
       // as control()); V from the Lyapunov function only for laws that compute none.
       const Evaluation e = cfg_.law->evaluate(zs);

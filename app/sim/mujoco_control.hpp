@@ -81,6 +81,7 @@ class ControlledRun {
   long next_k_ = 0;             // index of the next control instant k·period
   double step_start_ = -1;      // d->time at the start of the current step
   long evaluations_ = 0;
+  int until_record_ = 1;  // law evaluations left before the next recorded sample (no % per step)
   Signal gamma_, phi_;          // this run's own evaluators (signals may keep state)
   int warn_base_[mjNWARNING] = {};
   std::optional<std::string> reason_;

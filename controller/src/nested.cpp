@@ -128,10 +128,29 @@ bool NestedChain::in_safe_range(const double* z) const noexcept {
 template <bool kWithV, int R>
 double NestedChain::pass(const double* z, double* u, double stop_above) const noexcept {
   const int r = R > 0 ? R : this->r;  // R > 0: the order known at compile time (unrolled stages)
-  double V = 0.0;
+  // With a finite stop_above the caller only wants to know on which side of that level V is
+  // (a switched law). A term with W_i ≤ 1 and 1 < δ_i ≤ 2 then waits: W_i² ≤ W_i^{δ_i} ≤ W_i,
+  // so the exact terms plus those W_i bound V from above and plus those W_i² from below; when
+  // either bound already decides the side, no power of W_i is taken (deep inside the level
+  // set, and on the way in from outside). Otherwise the waiting terms are computed at the end
+  // and V is exact. (δ_i = (c+1)/(c+p_i) ≤ 2 for the modified law, as c ≥ max p_i ≥ p_i.)
+  const bool decide_only = kWithV && stop_above < INFINITY;
+  double V = 0.0;         // Σ of the exact terms: V itself, or a lower bound while terms wait
+  double waiting = 0.0;   // Σ W_i of the waiting terms (≥ their W_i^{δ_i})
+  double waiting_lo = 0.0;  // Σ W_i² of the waiting terms (≤ their W_i^{δ_i})
+  std::array<double, (R > 0 ? R : kMaxOrder) + 1> W_wait{};
+  auto power = [&](int i, double W) { return std::exp2(delta[ix(i)] * std::log2(W)); };
   auto add_W = [&](int i, double W) {  // V += W_i^{δ_i}
     const double d = delta[ix(i)];
-    V += d == 1.0 ? W : (W > 0.0 ? std::exp2(d * std::log2(W)) : 0.0);
+    if (d == 1.0 || !(W > 0.0)) {
+      V += d == 1.0 ? W : 0.0;
+    } else if (decide_only && d > 1.0 && d <= 2.0 && W <= 1.0) {
+      W_wait[ix(i)] = W;
+      waiting += W;
+      waiting_lo += W * W;
+    } else {
+      V += power(i, W);
+    }
   };
   if (linear) {  // κ = 0: v_i = −l_i (z_i − v_{i−1}) and W_i = (z_i − v_{i−1})²/2, exactly
     double v = 0.0;
@@ -162,7 +181,7 @@ double NestedChain::pass(const double* z, double* u, double stop_above) const no
       aA = std::exp2(m[1] * lt);
     }
     add_W(1, stage_W(z1, 0.0, m[1], aA, 0.0));
-    if (V > stop_above) return V;  // every W_i ≥ 0: V already exceeds the caller's level
+    if (V + waiting_lo > stop_above) return V + waiting_lo;  // a lower bound of V exceeds the caller's level
   }
   if (sv != 0.0 && !have_lt && (kWithV || r == 1 || !unit_first)) lt = std::log2(std::fabs(z1));
   std::array<double, (R > 0 ? R : kMaxOrder) + 1> pz;  // |z_i|^{m_i}: independent of the chain, computed first
@@ -181,14 +200,28 @@ double NestedChain::pass(const double* z, double* u, double stop_above) const no
     if constexpr (kWithV) {
       const double av = sv == 0.0 ? 0.0 : std::exp2(log2_l[ix(i - 1)] + vq[ix(i - 1)] * lt);  // |v_{i−1}|
       add_W(i, stage_W(zi, sv * av, mi, aA, aB));
-      if (V > stop_above) return V;
+      if (V + waiting_lo > stop_above) return V + waiting_lo;
     }
     const double w = A - B;  // w_i = ⌊z_i⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}
     sv = neg_sign(w);        // v_i = −l_i ⌊w_i⌉^{q_i}
     if (sv != 0.0) lt = std::log2(std::fabs(w));
   }
-  if (u) *u = sv == 0.0 ? 0.0 : (bounded ? sv * l[ix(r)] : sv * std::exp2(log2_l[ix(r)] + vq[ix(r)] * lt));
-  return V;  // (κ = −1/r: u = ±l_r exactly)
+  auto set_u = [&] {  // u = v_r (κ = −1/r: exactly ±l_r)
+    if (u) *u = sv == 0.0 ? 0.0 : (bounded ? sv * l[ix(r)] : sv * std::exp2(log2_l[ix(r)] + vq[ix(r)] * lt));
+  };
+  if constexpr (kWithV) {
+    if (waiting > 0.0) {
+      if (V + waiting <= stop_above) {  // an upper bound of V, and ≤ the level: inside
+        set_u();
+        return V + waiting;
+      }
+      for (int i = 1; i <= r; ++i)
+        if (W_wait[ix(i)] > 0.0) V += power(i, W_wait[ix(i)]);
+    }
+    if (V > stop_above) return V;  // outside: the caller's outer law acts, u is not wanted
+  }
+  set_u();
+  return V;
 }
 
 template <int R>

@@ -100,15 +100,22 @@ TEST(TimeRescaledLaw, AcceleratesTheClosedLoopByTau) {
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(z[static_cast<std::size_t>(i)], std::pow(tau, i) * y[static_cast<std::size_t>(i)], 1e-6);
 }
 
-// The fast path (V and the inner control from one pass, stopping once V exceeds the level)
-// picks the same branch and value as evaluating V and both laws separately.
+// The fast path (V and the inner control from one pass, stopping once V exceeds the level, or
+// deciding from an upper bound of V without the powers W_i^{δ_i} when that bound is already
+// below the level) picks the same branch and value as evaluating V and both laws separately.
 RC_GTEST_PROP(SwitchedLaw, FastPathEqualsTheDefinition, ()) {
-  const auto l = *hosm::testing::gains(3);
-  auto z = *hosm::testing::state(3, -3, 3);
+  const int r = *rc::gen::inRange(1, 7);
+  const auto l = *hosm::testing::gains(r);
+  auto z = *hosm::testing::state(r, -3, 3);
   const double level = std::pow(10.0, *uniform(-3, 3));
-  auto far = std::make_shared<HongLaw>(3, 0.25, l);
-  auto near = std::make_shared<HongModifiedLaw>(3, -0.25, l, 1.0);
+  const double c = *rc::gen::element(1.0, 1.5);
+  auto far = std::make_shared<HongLaw>(r, 0.5 / r, l);
+  auto near = std::make_shared<HongModifiedLaw>(r, -0.5 / r, l, c);
   const SwitchedLaw sw(far, near, near, level);
-  const double expect = near->value(z) <= level ? near->control(z) : far->control(z);
+  const bool inside = near->value(z) <= level;
+  const double expect = inside ? near->control(z) : far->control(z);
   RC_ASSERT(sw.control(z) == expect);
+  RC_ASSERT(sw.active_branch(z) == (inside ? 1 : 0));
+  RC_ASSERT(sw.evaluate(z).u == expect);
+  RC_ASSERT(sw.evaluate(z).V == near->value(z));
 }

@@ -55,9 +55,10 @@ class Lyapunov {
   /// value_with_control computes V and that law's control in one pass); null otherwise.
   [[nodiscard]] virtual const Law* paired_law() const noexcept { return nullptr; }
   /// V(z), and the paired law's control into *u when u is not null and a law is paired.
-  /// When V is found to exceed stop_above, an implementation may return early with a value
-  /// that only bounds V from below (> stop_above) and leave *u unset: a switched law needs no
-  /// more than that to know its outer law acts.
+  /// With a finite stop_above the caller only needs the side of that level: once V is found to
+  /// exceed it, an implementation may return early with a lower bound of V (> stop_above) and
+  /// leave *u unset (the outer law of a switched law acts); once V is found to be at most
+  /// stop_above, it may return an upper bound of V that is still ≤ stop_above (*u set).
   [[nodiscard]] virtual double value_with_control(State z, double* u, double stop_above = INFINITY) const noexcept {
     (void)stop_above;
     if (u && paired_law()) *u = paired_law()->control(z);
