@@ -98,21 +98,18 @@ void ControlledRun::on_control(mjData* d) noexcept {
     const State zs(z, static_cast<std::size_t>(lay_.order));
     while (static_cast<double>(next_k_) * period <= d->time + 1e-9 * period) ++next_k_;
     ++evaluations_;
+    u_ = cfg_.law->control(zs);
     if (--until_record_ == 0) {
+      // A recorded sample keeps t, z and u; V and the active branch are functions of z alone
+      // (the laws are memoryless), so complete_trajectory() fills them after the run, outside
+      // the physics loop.
       until_record_ = cfg_.record_every;
-      // A recorded sample: u, V and the active branch from one pass of the law (the same u
-      // as control()); V from the Lyapunov function only for laws that compute none.
-      const Evaluation e = cfg_.law->evaluate(zs);
-      u_ = e.u;
       Sample s;
       s.t = d->time;
       s.z.assign(z, z + lay_.order);
       s.u = u_;
-      s.V = cfg_.lyapunov == nullptr ? NAN : (std::isnan(e.V) ? cfg_.lyapunov->value(zs) : e.V);
-      s.active = cfg_.switched ? e.branch : 0;
-      traj_.samples.push_back(std::move(s));
-    } else {
-      u_ = cfg_.law->control(zs);
+      s.V = NAN;
+      traj_.samples.push_back(s);
     }
     for (int i = 0; i < lay_.order; ++i) {
       if (!std::isfinite(z[i])) {
@@ -169,6 +166,19 @@ bool ControlledRun::step_until(double t_end) {
     check_state(d_);
   }
   return !reason_;
+}
+
+void ControlledRun::complete_trajectory() noexcept {
+  // u, V and the branch from one pass of the law per sample (Law::evaluate: the same u as the
+  // callback's control()); V from the Lyapunov function only for laws that compute none.
+  for (std::size_t k = completed_; k < traj_.samples.size(); ++k) {
+    Sample& s = traj_.samples[k];
+    const State zs(s.z.data(), s.z.size());
+    const Evaluation e = cfg_.law->evaluate(zs);
+    s.V = cfg_.lyapunov == nullptr ? NAN : (std::isnan(e.V) ? cfg_.lyapunov->value(zs) : e.V);
+    s.active = cfg_.switched ? e.branch : 0;
+  }
+  completed_ = traj_.samples.size();
 }
 
 Snapshot ControlledRun::snapshot() const {

@@ -59,8 +59,18 @@ class ControlledRun {
   /// z = (s, ṡ[, s̈]) from the sensors, minus the reference.
   void read_z(const mjData* d, double* z) const noexcept;
   [[nodiscard]] double held_u() const noexcept { return u_; }
-  [[nodiscard]] const Trajectory& trajectory() const noexcept { return traj_; }
-  [[nodiscard]] Trajectory take_trajectory() { return std::move(traj_); }
+  /// The recording so far, with V and the active branch of every sample filled in.
+  [[nodiscard]] const Trajectory& trajectory() noexcept {
+    complete_trajectory();
+    return traj_;
+  }
+  [[nodiscard]] Trajectory take_trajectory() {
+    complete_trajectory();
+    return std::move(traj_);
+  }
+  /// Fills V and the active branch of the samples recorded since the last call (after the
+  /// physics loop: the callback records t, z and u only).
+  void complete_trajectory() noexcept;
   [[nodiscard]] Snapshot snapshot() const;
   [[nodiscard]] long law_evaluations() const noexcept { return evaluations_; }
   /// Reserves room for a run of `duration` seconds (keeps allocation out of the loop).
@@ -82,6 +92,7 @@ class ControlledRun {
   double step_start_ = -1;      // d->time at the start of the current step
   long evaluations_ = 0;
   int until_record_ = 1;  // law evaluations left before the next recorded sample (no % per step)
+  std::size_t completed_ = 0;  // samples whose V and branch are filled
   Signal gamma_, phi_;          // this run's own evaluators (signals may keep state)
   int warn_base_[mjNWARNING] = {};
   std::optional<std::string> reason_;

@@ -19,7 +19,7 @@ void TimeRescaledLaw::rescale_state(State z, std::span<double> out) const noexce
 }
 
 double TimeRescaledLaw::control(State z) const noexcept {
-  std::array<double, kMaxOrder> y{};
+  std::array<double, kMaxOrder> y;  // (the first z.size() entries are written)
   rescale_state(z, std::span<double>(y.data(), z.size()));
   const double u = tau_r_ * base_->control(State(y.data(), z.size()));  // ω̄ = τ^r ω(z̄)
   return std::isfinite(u) ? u : std::copysign(DBL_MAX, u);

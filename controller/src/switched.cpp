@@ -14,6 +14,7 @@ SwitchedLaw::SwitchedLaw(std::shared_ptr<const Law> outer, std::shared_ptr<const
   if (outer_->order() != inner_->order() || switching_->order() != outer_->order())
     throw std::invalid_argument("switched: the two laws and the switching function must have the same order");
   if (!std::isfinite(level) || !(level > 0.0)) throw std::invalid_argument("level: must be positive and finite");
+  paired_ = switching_->paired_law() == inner_.get();
 }
 
 int SwitchedLaw::active_branch(State z) const noexcept { return switching_->value(z) <= level_ ? 1 : 0; }
@@ -21,7 +22,7 @@ int SwitchedLaw::active_branch(State z) const noexcept { return switching_->valu
 double SwitchedLaw::control(State z) const noexcept {
   // U(z) = outer(z) if V(z) > level, inner(z) if V(z) ≤ level (Theorems of §4.1 and §4.2).
   // When V is the inner law's own Lyapunov function both come from one pass.
-  if (switching_->paired_law() == inner_.get()) {
+  if (paired_) {
     double u = 0.0;
     const double V = switching_->value_with_control(z, &u, level_);
     return V <= level_ ? u : outer_->control(z);
@@ -32,7 +33,7 @@ double SwitchedLaw::control(State z) const noexcept {
 Evaluation SwitchedLaw::evaluate(State z) const noexcept {
   Evaluation e;
   double u_inner = 0.0;
-  const bool paired = switching_->paired_law() == inner_.get();
+  const bool paired = paired_;
   e.V = paired ? switching_->value_with_control(z, &u_inner) : switching_->value(z);  // no early stop: V is wanted
   e.branch = e.V <= level_ ? 1 : 0;
   e.u = e.branch == 1 ? (paired ? u_inner : inner_->control(z)) : outer_->control(z);

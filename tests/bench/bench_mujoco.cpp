@@ -58,8 +58,9 @@ double thread_seconds() {
 // physics steps (1 = every step, the worst case; trajectory samples at 1 kHz as in the
 // scenarios), remembering the ctrl of every step, then replays exactly those ctrl values
 // with mj_step and no callback at all: the same states, contacts and solver work, so the
-// difference is the callback + sensors + law + recording. Counters: ns per step of each and
-// overhead = controlled / bare − 1.
+// difference is the callback + sensors + law + recording of (t, z, u). Counters: ns per step
+// of each, overhead = controlled / bare − 1, and trajectory_fill_ratio, the time to fill V and
+// the active branch of the recorded samples after the run over the bare time.
 void closed_loop_overhead(benchmark::State& state, const char* scenario, bool trivial_law, int every) {
   PreparedScenario p = prepared(scenario);
   PlantRunSetup setup = run_setup(p, 0, false);
@@ -76,7 +77,7 @@ void closed_loop_overhead(benchmark::State& state, const char* scenario, bool tr
   const double h = m->opt.timestep;
   install_control_callback();
   std::vector<double> ctrl(kSteps);
-  double bare = 0, controlled = 0;
+  double bare = 0, controlled = 0, filling = 0;
   long steps = 0;
   for (auto _ : state) {
     DataPtr d(mj_makeData(m));
@@ -90,6 +91,9 @@ void closed_loop_overhead(benchmark::State& state, const char* scenario, bool tr
       ctrl[static_cast<std::size_t>(k)] = d->ctrl[0];
     }
     controlled += thread_seconds() - t0;
+    t0 = thread_seconds();
+    benchmark::DoNotOptimize(run.take_trajectory().samples.size());  // V and branch of the samples
+    filling += thread_seconds() - t0;
 
     DataPtr d2(mj_makeData(m));
     d2->qpos[setup.layout.qpos_adr] = setup.initial_position;
@@ -108,6 +112,9 @@ void closed_loop_overhead(benchmark::State& state, const char* scenario, bool tr
   state.counters["bare_ns_per_step"] = 1e9 * bare / static_cast<double>(steps);
   state.counters["controlled_ns_per_step"] = 1e9 * controlled / static_cast<double>(steps);
   state.counters["overhead_ratio"] = controlled / bare - 1.0;
+  // After the run: V and the active branch of the recorded samples (1 kHz), as a share of
+  // the bare physics time (not part of the closed loop, reported so nothing is hidden).
+  state.counters["trajectory_fill_ratio"] = filling / bare;
 }
 
 void BM_ArmDispatchOverhead_TrivialLawEveryStep(benchmark::State& s) {

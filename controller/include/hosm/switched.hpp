@@ -36,6 +36,7 @@ class SwitchedLaw final : public Law {
   std::shared_ptr<const Lyapunov> switching_;
   double level_;
   std::string label_;
+  bool paired_ = false;  // switching_ is inner_'s own Lyapunov function: V and u in one pass
 };
 
 }  // namespace hosm
