@@ -81,6 +81,29 @@ void NestedChain::finalize() {
   unit_first = r >= 2 && std::fabs(e[2] - 1.0) <= 1e-14;
   if (unit_first) e[2] = 1.0;
   k2 = r >= 2 ? std::pow(l[1], m[2]) : 0.0;
+  // A bound of V by the homogeneous size alone, for a switched law's test V ≤ level deep inside
+  // the level set without any power. With N = max_i |z_i|^{1/p_i}: |v_i| ≤ L_i N^{p_{i+1}},
+  // L_0 = 0, L_i = l_i (1 + L_{i−1}^{m_i})^{q_i} (|w_i| ≤ |z_i|^{m_i} + |v_{i−1}|^{m_i} and
+  // p_i m_i q_i = p_{i+1}); the integrand of W_i is at most |z_i|^{m_i} + 2|v_{i−1}|^{m_i} over a
+  // length ≤ |z_i| + |v_{i−1}|, so W_i ≤ (1 + L_{i−1})(1 + 2 L_{i−1}^{m_i}) N^{p_i(1+m_i)}, and
+  // V ≤ Σ_i [that constant]^{δ_i} N^{deg V}. Computed in log2 (gains can be large), with 1 %
+  // added for rounding.
+  {
+    auto log2_sum = [](double a, double b) {  // log2(2^a + 2^b)
+      const double hi = std::max(a, b), lo = std::min(a, b);
+      return hi + std::log2(1.0 + std::exp2(lo - hi));
+    };
+    const double minus_inf = -INFINITY;
+    double log2_L = minus_inf, total = minus_inf;
+    for (int i = 1; i <= r; ++i) {
+      const double mi = m[ix(i)];
+      const double log2_Lm = log2_L == minus_inf ? minus_inf : mi * log2_L;  // log2 L_{i−1}^{m_i}
+      const double log2_K = log2_sum(0.0, log2_L) + log2_sum(0.0, log2_Lm == minus_inf ? minus_inf : 1.0 + log2_Lm);
+      total = total == minus_inf ? delta[ix(i)] * log2_K : log2_sum(total, delta[ix(i)] * log2_K);
+      log2_L = log2_l[ix(i)] + q[ix(i)] * log2_sum(0.0, log2_Lm);
+    }
+    log2_size_bound = total + std::log2(1.01);
+  }
   // Intermediates are ~ 2^{±(size·dmax + gain_margin)}: keep them inside [2^-900, 2^900].
   safe_log2 = static_cast<int>(std::max(1.0, (900.0 - gain_margin) / (dmax + 1.0)));
   for (int i = 1; i <= r; ++i) {  // biased exponents of z_i with |log2|z_i|| ≤ safe_log2 · p_i
@@ -116,6 +139,22 @@ bool NestedChain::in_safe_range(const double* z) const noexcept {
     ok &= e - exp_lo[ix(i)] <= exp_span[ix(i)];
   }
   return ok;
+}
+
+// V(z) ≤ level, decided from the exponent bits alone by the size bound of finalize():
+// |z_i| < 2^{E_i − 1022} (E_i the biased exponent; zeros and subnormals too), so
+// N < 2^t with t = max_i (E_i − 1022)/p_i, and level ≥ 2^{E_level − 1023}.
+template <int R>
+bool NestedChain::surely_at_most(const double* z, double level) const noexcept {
+  if (!(level > 0.0) || !(level < INFINITY)) return false;
+  const int n = R > 0 ? R : r;
+  double t = -2048.0;
+  for (int i = 1; i <= n; ++i) {
+    const auto E = static_cast<int>((std::bit_cast<std::uint64_t>(z[ix(i - 1)]) >> 52) & 0x7ffu);
+    t = std::max(t, (E - 1022) * inv_p[ix(i)]);
+  }
+  const auto El = static_cast<int>((std::bit_cast<std::uint64_t>(level) >> 52) & 0x7ffu);
+  return log2_size_bound + degree_v * t <= El - 1023;
 }
 
 // One pass through the stages (z within the safe range). Only sign(v_{i−1}) and log2 t_{i−1} are
@@ -251,6 +290,13 @@ double NestedChain::control_scaled(const double* z) const noexcept {
 
 template <int R>
 double NestedChain::evaluate_r(const double* z, double* u, double stop_above) const noexcept {
+  // Only the side of stop_above is wanted and the size alone puts V below it: stop_above is
+  // then an upper bound of V that is ≤ stop_above (Lyapunov::value_with_control), and only u
+  // is computed (the settled phase of a switched law).
+  if (stop_above < INFINITY && surely_at_most<R>(z, stop_above)) {
+    if (u) *u = control_r<R>(z);
+    return stop_above;
+  }
   if (!in_safe_range<R>(z)) return evaluate_scaled(z, u, stop_above);
   return pass<true, R>(z, u, stop_above);
 }

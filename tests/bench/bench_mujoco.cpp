@@ -54,14 +54,15 @@ double thread_seconds() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-// Each iteration runs kSteps steps of a ControlledRun with the law sampled every `every`
+// Each iteration runs kSteps steps (4000 = the first second, the approach) of a ControlledRun with the law sampled every `every`
 // physics steps (1 = every step, the worst case; trajectory samples at 1 kHz as in the
 // scenarios), remembering the ctrl of every step, then replays exactly those ctrl values
 // with mj_step and no callback at all: the same states, contacts and solver work, so the
 // difference is the callback + sensors + law + recording of (t, z, u). Counters: ns per step
 // of each, overhead = controlled / bare − 1, and trajectory_fill_ratio, the time to fill V and
 // the active branch of the recorded samples after the run over the bare time.
-void closed_loop_overhead(benchmark::State& state, const char* scenario, bool trivial_law, int every) {
+void closed_loop_overhead(benchmark::State& state, const char* scenario, bool trivial_law, int every,
+                          int kSteps = 4000) {
   PreparedScenario p = prepared(scenario);
   PlantRunSetup setup = run_setup(p, 0, false);
   const TrivialPd trivial(p.sc.layout.order);
@@ -72,7 +73,6 @@ void closed_loop_overhead(benchmark::State& state, const char* scenario, bool tr
   }
   setup.control.period = every * p.plant->opt.timestep;
   setup.control.record_every = std::max(1, static_cast<int>(std::lround(1e-3 / setup.control.period)));
-  const int kSteps = 4000;
   const mjModel* m = p.plant.get();
   const double h = m->opt.timestep;
   install_control_callback();
@@ -129,6 +129,13 @@ void BM_ArmClosedLoopOverhead_FixedTimeEveryStep(benchmark::State& s) {
 void BM_CartClosedLoopOverhead_FixedTimeEveryStep(benchmark::State& s) {
   closed_loop_overhead(s, "cart-fixed-time.yaml", false, 1);
 }
+// The whole scenario (cart 5 s, arm 3 s at 2.5e-4 s): approach, switch and settled phase.
+void BM_CartClosedLoopOverhead_FixedTimeEveryStep_WholeRun(benchmark::State& s) {
+  closed_loop_overhead(s, "cart-fixed-time.yaml", false, 1, 20000);
+}
+void BM_ArmClosedLoopOverhead_FixedTimeEveryStep_WholeRun(benchmark::State& s) {
+  closed_loop_overhead(s, "arm-fixed-time.yaml", false, 1, 12000);
+}
 void BM_CartClosedLoopOverhead_FixedTimeEvery4Steps(benchmark::State& s) {
   closed_loop_overhead(s, "cart-fixed-time.yaml", false, 4);
 }
@@ -137,6 +144,8 @@ BENCHMARK(BM_CartDispatchOverhead_TrivialLawEveryStep)->Unit(benchmark::kMillise
 BENCHMARK(BM_ArmClosedLoopOverhead_FixedTimeEveryStep)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CartClosedLoopOverhead_FixedTimeEveryStep)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CartClosedLoopOverhead_FixedTimeEvery4Steps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CartClosedLoopOverhead_FixedTimeEveryStep_WholeRun)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmClosedLoopOverhead_FixedTimeEveryStep_WholeRun)->Unit(benchmark::kMillisecond);
 
 // Renders and encodes 2 s of video at 640×480, 30 fps (60 frames) per iteration: one panel
 // (cart-fixed-time) or the demo's two side-by-side panels. Counter: video frames per second.

@@ -273,6 +273,22 @@ RC_GTEST_PROP(HongLaw, FusedEvaluationMatches, ()) {
   RC_ASSERT(close(V, reference::hong_V(c.z, c.kappa, c.l), 1e-7, 1e-200));
 }
 
+// The size bound behind the switched laws' power-free "inside" test: V ≤ 2^b N^{deg V} with
+// N = max_i |z_i|^{1/p_i} (NestedChain::log2_size_bound), for both laws.
+RC_GTEST_PROP(NestedChain, LyapunovIsBoundedByTheHomogeneousSize, ()) {
+  const Case c = *hong_case(true);
+  const double cc = *uniform(1.0, 3.0);
+  const HongLaw h(c.r, c.kappa, c.l);
+  const HongModifiedLaw hm(c.r, c.kappa, c.l, cc);
+  for (const NestedChain* n : {&h.chain(), &hm.chain()}) {
+    double N = 0;
+    for (int i = 1; i <= c.r; ++i)
+      N = std::max(N, std::pow(std::fabs(c.z[static_cast<std::size_t>(i - 1)]), 1.0 / n->weights.p(i)));
+    const double bound = std::exp2(n->log2_size_bound) * std::pow(N, n->degree_v);
+    RC_ASSERT(n->lyapunov(c.z) <= bound);
+  }
+}
+
 // Definition 6: Γ_{i,c}(ζ_ε z) = ε Γ_{i,c}(z), for every i ≤ r and c ≥ max p_j.
 RC_GTEST_PROP(HomogeneousNorm, IsHomogeneousOfDegreeOne, ()) {
   const Case c = *hong_case(true);

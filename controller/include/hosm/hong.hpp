@@ -38,7 +38,8 @@ struct NestedChain {
   bool bounded = false;  // κ = −1/r: u = ±l_r (degree 0)
   bool linear = false;  // κ = 0: every power is 1 and the law is exactly linear
   std::array<std::uint32_t, kMaxOrder + 1> exp_lo{}, exp_span{};  // fast range test per z_i
-  int safe_log2 = 0;  // |log2 of the homogeneous size| below which no intermediate overflows
+  int safe_log2 = 0;
+  double log2_size_bound = 0.0;  // V ≤ 2^{log2_size_bound} N^{deg V}, N = max_i |z_i|^{1/p_i} (finalize())  // |log2 of the homogeneous size| below which no intermediate overflows
 
   /// u = v_r (fast, no allocation, finite for every finite z).
   [[nodiscard]] double control(State z) const noexcept;
@@ -63,6 +64,8 @@ struct NestedChain {
   [[nodiscard]] double evaluate_scaled(const double* z, double* u, double stop_above) const noexcept;
   template <int R>
   [[nodiscard]] bool in_safe_range(const double* z) const noexcept;
+  template <int R>
+  [[nodiscard]] bool surely_at_most(const double* z, double level) const noexcept;
   [[nodiscard]] int size_log2(const double* z, bool& all_zero) const noexcept;
 };
 
