@@ -69,7 +69,12 @@ ControlledRun::ControlledRun(const mjModel* m, mjData* d, const PlantLayout& lay
 }
 
 void ControlledRun::reserve(double duration) {
-  traj_.samples.reserve(static_cast<std::size_t>(duration / cfg_.period) / static_cast<std::size_t>(cfg_.record_every) + 2);
+  const std::size_t n = static_cast<std::size_t>(duration / cfg_.period) / static_cast<std::size_t>(cfg_.record_every) + 2;
+  // Touch the storage now (resize writes every sample, clear keeps the capacity), so that the
+  // callback never takes a page fault on fresh memory while it records.
+  const std::size_t had = traj_.samples.size();
+  traj_.samples.resize(had + n);
+  traj_.samples.resize(had);
 }
 
 void ControlledRun::read_z(const mjData* d, double* z) const noexcept {
