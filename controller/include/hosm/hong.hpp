@@ -69,75 +69,61 @@ struct NestedChain {
   [[nodiscard]] int size_log2(const double* z, bool& all_zero) const noexcept;
 };
 
+/// What Hong's law and the modified law share: the law, its Lyapunov function and their
+/// one-pass evaluation all come from one NestedChain; each law only fills in its exponents.
+class NestedLaw : public Law, public Lyapunov {
+ public:
+  [[nodiscard]] int order() const noexcept override { return chain_.r; }
+  [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
+  [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
+  [[nodiscard]] double value_with_control(State z, double* u, double stop_above = INFINITY) const noexcept override {
+    return chain_.evaluate(z, u, stop_above);
+  }
+  [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
+  [[nodiscard]] Evaluation evaluate(State z) const noexcept override {
+    Evaluation e;
+    e.V = chain_.evaluate(z, &e.u);
+    return e;
+  }
+  void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
+  /// deg V: 2 + κ for V^H (Theorem 2), c + 1 for V̄ (Theorem 3).
+  [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }
+
+  [[nodiscard]] double kappa() const noexcept { return chain_.weights.kappa(); }
+  [[nodiscard]] const Weights& weights() const noexcept { return chain_.weights; }
+  [[nodiscard]] double gain(int i) const noexcept { return chain_.l[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] const NestedChain& chain() const noexcept { return chain_; }
+
+ protected:
+  NestedLaw() = default;
+  NestedChain chain_;
+};
+
 /// Hong's law ω^H_κ, κ ∈ [−1/r, 1/r] (Theorem 2), with β_0 = p_2, (β_i + 1) p_{i+1} = β_0 + 1.
-class HongLaw final : public Law, public Lyapunov {
+class HongLaw final : public NestedLaw {
  public:
   /// Throws std::invalid_argument (naming the parameter) if r ∉ [1, kMaxOrder],
   /// κ ∉ [−1/r, 1/r], gains.size() != r or a gain is not positive and finite.
   HongLaw(int r, double kappa, std::span<const double> gains);
 
-  [[nodiscard]] int order() const noexcept override { return chain_.r; }
-  [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
   [[nodiscard]] std::string describe() const override;
-  [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
-  [[nodiscard]] double value_with_control(State z, double* u, double stop_above = INFINITY) const noexcept override {
-    return chain_.evaluate(z, u, stop_above);
-  }
-  [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
-  [[nodiscard]] Evaluation evaluate(State z) const noexcept override {
-    Evaluation e;
-    e.V = chain_.evaluate(z, &e.u);
-    return e;
-  }
-  void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
-  /// deg V^H = 2 + κ; V̇ ≤ −C V^{(2+2κ)/(2+κ)} (Theorem 2).
-  [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }
-
-  [[nodiscard]] double kappa() const noexcept { return chain_.weights.kappa(); }
-  [[nodiscard]] const Weights& weights() const noexcept { return chain_.weights; }
   [[nodiscard]] double beta(int i) const noexcept { return chain_.m[static_cast<std::size_t>(i + 1)]; }
-  [[nodiscard]] double gain(int i) const noexcept { return chain_.l[static_cast<std::size_t>(i)]; }
-  [[nodiscard]] const NestedChain& chain() const noexcept { return chain_; }
   /// Exponent α of the decay V̇ ≤ −C V^α: (2 + 2κ)/(2 + κ).
   [[nodiscard]] double decay_exponent() const noexcept;
-
- private:
-  NestedChain chain_;
 };
 
 /// The modified law ω^HM_κ, κ ∈ [−1/r, 0], c ≥ max p_i (Theorem 3).
-class HongModifiedLaw final : public Law, public Lyapunov {
+class HongModifiedLaw final : public NestedLaw {
  public:
   /// Throws std::invalid_argument if κ ∉ [−1/r, 0], c < max p_i (= 1), or the gains are wrong.
   HongModifiedLaw(int r, double kappa, std::span<const double> gains, double c);
 
-  [[nodiscard]] int order() const noexcept override { return chain_.r; }
-  [[nodiscard]] double control(State z) const noexcept override { return chain_.control(z); }
   [[nodiscard]] std::string describe() const override;
-  [[nodiscard]] double value(State z) const noexcept override { return chain_.lyapunov(z); }
-  [[nodiscard]] double value_with_control(State z, double* u, double stop_above = INFINITY) const noexcept override {
-    return chain_.evaluate(z, u, stop_above);
-  }
-  [[nodiscard]] const Law* paired_law() const noexcept override { return this; }
-  [[nodiscard]] Evaluation evaluate(State z) const noexcept override {
-    Evaluation e;
-    e.V = chain_.evaluate(z, &e.u);
-    return e;
-  }
-  void gradient(State z, std::span<double> g) const noexcept override { chain_.gradient(z, g); }
-  /// deg V̄ = c + 1; V̇ ≤ −C V̄^{(c+1+κ)/(c+1)} (Theorem 3).
-  [[nodiscard]] double degree() const noexcept override { return chain_.degree_v; }
-
-  [[nodiscard]] double kappa() const noexcept { return chain_.weights.kappa(); }
   [[nodiscard]] double c() const noexcept { return c_; }
-  [[nodiscard]] const Weights& weights() const noexcept { return chain_.weights; }
-  [[nodiscard]] double gain(int i) const noexcept { return chain_.l[static_cast<std::size_t>(i)]; }
-  [[nodiscard]] const NestedChain& chain() const noexcept { return chain_; }
   /// Exponent α of the decay V̇ ≤ −C V^α: (c + 1 + κ)/(c + 1).
   [[nodiscard]] double decay_exponent() const noexcept;
 
  private:
-  NestedChain chain_;
   double c_;
 };
 
