@@ -11,7 +11,6 @@
 // ρ^{deg} (ω(ζ_ρ y) = ρ^{p_r+κ} ω(y)), clamping to ±DBL_MAX only when the true value is
 // beyond the largest double.
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 
@@ -135,8 +134,7 @@ bool NestedChain::in_safe_range(const double* z) const noexcept {
   const int n = R > 0 ? R : r;
   bool ok = true;
   for (int i = 1; i <= n; ++i) {
-    const auto e = static_cast<std::uint32_t>(std::bit_cast<std::uint64_t>(z[ix(i - 1)]) >> 52) & 0x7ffu;
-    ok &= e - exp_lo[ix(i)] <= exp_span[ix(i)];
+    ok &= detail::biased_exponent(z[ix(i - 1)]) - exp_lo[ix(i)] <= exp_span[ix(i)];
   }
   return ok;
 }
@@ -149,12 +147,8 @@ bool NestedChain::surely_at_most(const double* z, double level) const noexcept {
   if (!(level > 0.0) || !(level < INFINITY)) return false;
   const int n = R > 0 ? R : r;
   double t = -2048.0;
-  for (int i = 1; i <= n; ++i) {
-    const auto E = static_cast<int>((std::bit_cast<std::uint64_t>(z[ix(i - 1)]) >> 52) & 0x7ffu);
-    t = std::max(t, (E - 1022) * inv_p[ix(i)]);
-  }
-  const auto El = static_cast<int>((std::bit_cast<std::uint64_t>(level) >> 52) & 0x7ffu);
-  return log2_size_bound + degree_v * t <= El - 1023;
+  for (int i = 1; i <= n; ++i) t = std::max(t, (exponent_of(z[ix(i - 1)]) + 1) * inv_p[ix(i)]);
+  return log2_size_bound + degree_v * t <= exponent_of(level);
 }
 
 // One pass through the stages (z within the safe range). Only sign(v_{i−1}) and log2 t_{i−1} are

@@ -7,11 +7,13 @@
 
 namespace hosm::detail {
 
-/// floor(log2|x|) from the exponent bits (x ≠ 0); subnormals report −1023.
-inline int exponent_of(double x) noexcept {
-  const auto bits = std::bit_cast<std::uint64_t>(x);
-  return static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+/// The biased exponent field of x: 0 for zeros and subnormals, 2047 for inf and NaN.
+inline std::uint32_t biased_exponent(double x) noexcept {
+  return static_cast<std::uint32_t>(std::bit_cast<std::uint64_t>(x) >> 52) & 0x7ffu;
 }
+
+/// floor(log2|x|) from the exponent bits (x ≠ 0); subnormals report −1023.
+inline int exponent_of(double x) noexcept { return static_cast<int>(biased_exponent(x)) - 1023; }
 
 /// x · 2^t for real t without intermediate overflow or needless precision loss (the integer
 /// part goes through ldexp); saturates at ±DBL_MAX, underflows gracefully to 0.
