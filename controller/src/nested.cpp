@@ -26,12 +26,15 @@ inline std::size_t ix(int i) { return static_cast<std::size_t>(i); }
 using detail::exponent_of;
 using detail::scale_pow2;
 
-// g(x) = ((1+x)^n − 1 − n x)/n for |x| < 0.1 by its series Σ_{k≥2} C(n,k) x^k / n.
-inline double w_series(double x, double n) {
-  double term = (n - 1.0) * x * x / 2.0;  // C(n,2)/n x²
-  double sum = term;
-  for (int k = 3; k < 40; ++k) {
-    term *= (n - (k - 1)) * x / k;
+// g(x) = ((1+x)^n − 1 − n x)/n for |x| < 0.1 by its series Σ_{k≥2} c_k x^k, c_k = C(n,k)/n
+// (NestedChain::w_coef). The coefficients are precomputed, so the only loop-carried work is one
+// multiplication and one addition per term (no division in the chain).
+inline double w_series(double x, const double* c) {
+  double xk = x * x;
+  double sum = c[2] * xk;
+  for (int k = 3; k < NestedChain::kSeriesTerms; ++k) {
+    xk *= x;
+    const double term = c[k] * xk;
     sum += term;
     if (std::fabs(term) <= 1e-17 * std::fabs(sum)) break;
   }
@@ -39,15 +42,16 @@ inline double w_series(double x, double n) {
 }
 
 // W = ∫_v^z (⌊s⌉^m − ⌊v⌉^m) ds ≥ 0 (eq. f_W) from the powers the stage already has:
-// az = |z|, aA = |z|^m, av = |v|, aB = |v|^m, so |z|^{m+1} = az·aA and |v|^{m+1} = av·aB.
+// az = |z|, aA = |z|^m, av = |v|, aB = |v|^m, so |z|^{m+1} = az·aA and |v|^{m+1} = av·aB;
+// inv_n = 1/(m+1) and c the series coefficients of the stage.
 // Near z = v the closed form cancels; with z = v(1 + x) the series of g keeps it exact.
-inline double stage_W(double z, double v, double m, double aA, double aB) {
-  const double n = m + 1.0, az = std::fabs(z), av = std::fabs(v);
-  if (v == 0.0) return az * aA / n;
+inline double stage_W(double z, double v, double inv_n, const double* c, double aA, double aB) {
+  const double az = std::fabs(z), av = std::fabs(v);
+  if (v == 0.0) return az * aA * inv_n;
   if (z == v) return 0.0;
   const double x = (z - v) / v;
-  if (std::fabs(x) < 0.1) return av * aB * std::max(0.0, w_series(x, n));
-  return std::max(0.0, (az * aA - av * aB) / n - std::copysign(aB, v) * (z - v));
+  if (std::fabs(x) < 0.1) return av * aB * std::max(0.0, w_series(x, c));
+  return std::max(0.0, (az * aA - av * aB) * inv_n - std::copysign(aB, v) * (z - v));
 }
 
 // −sign0(x) without a branch on the sign, which is random along a trajectory (only the
@@ -56,8 +60,46 @@ inline double neg_sign(double x) { return x == 0.0 ? 0.0 : std::copysign(1.0, -x
 
 }  // namespace
 
+ChainPower ChainPower::of(double e, double coef, double log2_coef) {
+  ChainPower p;
+  p.coef = coef;
+  p.log2_coef = log2_coef;
+  struct Special {
+    double e;
+    Kind kind;
+  };
+  static constexpr Special specials[] = {{0.0, Kind::one},         {1.0, Kind::linear},
+                                         {2.0, Kind::square},      {3.0, Kind::cube},
+                                         {0.5, Kind::root2},       {1.5, Kind::linear_root2},
+                                         {0.25, Kind::root4},      {0.75, Kind::root2_root4}};
+  p.e = e;
+  for (const Special& s : specials)
+    if (std::fabs(e - s.e) <= 1e-14) {
+      p.e = s.e;
+      p.kind = s.kind;
+    }
+  return p;
+}
+
+double ChainPower::special(double x) const noexcept {
+  switch (kind) {
+    case Kind::one: return coef;
+    case Kind::linear: return coef * x;
+    case Kind::square: return coef * (x * x);
+    case Kind::cube: return coef * (x * x * x);
+    case Kind::root2: return coef * std::sqrt(x);
+    case Kind::linear_root2: return coef * (x * std::sqrt(x));
+    case Kind::root4: return coef * std::sqrt(std::sqrt(x));
+    case Kind::root2_root4: {
+      const double s = std::sqrt(x);
+      return coef * (s * std::sqrt(s));
+    }
+    case Kind::general: break;
+  }
+  return std::exp2(log2_coef + e * std::log2(x));
+}
+
 void NestedChain::finalize() {
-  bounded = q[ix(r)] == 0.0 || (r == 1 && m[1] * q[1] == 0.0);
   linear = true;
   for (int i = 1; i <= r; ++i) linear = linear && m[ix(i)] == 1.0 && q[ix(i)] == 1.0;
   double dmax = std::max({1.0, degree_v, std::fabs(degree_u)});
@@ -65,21 +107,29 @@ void NestedChain::finalize() {
   for (int i = 1; i <= r; ++i) {
     log2_l[ix(i)] = std::log2(l[ix(i)]);
     inv_p[ix(i)] = 1.0 / weights.p(i);
-    vq[ix(i)] = i == 1 ? m[1] * q[1] : q[ix(i)];  // t_1 = |z_1| and |w_1| = t_1^{m_1}
-    if (i >= 2) {
-      log2_k[ix(i)] = m[ix(i)] * log2_l[ix(i - 1)];
-      e[ix(i)] = vq[ix(i - 1)] * m[ix(i)];
-    }
+    const double n = m[ix(i)] + 1.0;  // W_i's series: c_k = C(n,k)/n, c_2 = (n − 1)/2, c_k = c_{k−1}(n − k + 1)/k
+    inv_n[ix(i)] = 1.0 / n;
+    w_coef[ix(i)][2] = (n - 1.0) / 2.0;
+    for (int k = 3; k < kSeriesTerms; ++k) w_coef[ix(i)][ix(k)] = w_coef[ix(i)][ix(k - 1)] * (n - (k - 1)) / k;
     dmax = std::max(dmax, weights.p(i) * (m[ix(i)] + 1.0));
     if (i >= 2) gain_margin = std::max(gain_margin, m[ix(i)] * std::fabs(std::log2(l[ix(i - 1)])));
   }
-  // ⌊v_1⌉^{m_2} has degree p_2 m_2 = (m_1 q_1 m_2) p_1. For Hong's law (β_1 + 1) p_2 = β_0 + 1
-  // and m_1 q_1 = β_0 = p_2 make it exactly 1 (z_1 itself), and so does c = 1 for the modified
-  // law: then stage 2 needs no power of z_1 at all. The product is snapped to 1 when it is 1 up
-  // to rounding (a few ulp), which is how it comes out of the exponents above.
-  unit_first = r >= 2 && std::fabs(e[2] - 1.0) <= 1e-14;
-  if (unit_first) e[2] = 1.0;
-  k2 = r >= 2 ? std::pow(l[1], m[2]) : 0.0;
+  // The powers of one pass. |v_i| = l_i t_i^{vq_i} with t_1 = |z_1|, |w_1| = t_1^{m_1} (so
+  // vq_1 = m_1 q_1) and t_i = |w_i|, vq_i = q_i; then |B_i| = l_{i−1}^{m_i} t_{i−1}^{vq_{i−1} m_i}.
+  // Exponents the laws make exact: vq_{i−1} m_i = q_{i−1} m_i = (p_i/c)(c/p_i) = 1 for the modified
+  // law (i ≥ 3), and m_1 q_1 m_2 = 1 for Hong's law ((β_1 + 1) p_2 = β_0 + 1, m_1 q_1 = β_0 = p_2)
+  // and for the modified law at c = 1; q_r = 0 at κ = −1/r (u = ±l_r). Every such exponent comes
+  // out of the arithmetic a few ulp from its value, and ChainPower::of snaps it (checked by the
+  // tests against std::pow).
+  for (int i = 1; i <= r; ++i) {
+    const double vq = i == 1 ? m[1] * q[1] : q[ix(i)];
+    pow_z[ix(i)] = ChainPower::of(m[ix(i)], 1.0, 0.0);
+    pow_v[ix(i)] = ChainPower::of(vq, l[ix(i)], log2_l[ix(i)]);
+    if (i >= 2) {
+      const double vq_prev = i == 2 ? m[1] * q[1] : q[ix(i - 1)];
+      pow_b[ix(i)] = ChainPower::of(vq_prev * m[ix(i)], std::pow(l[ix(i - 1)], m[ix(i)]), m[ix(i)] * log2_l[ix(i - 1)]);
+    }
+  }
   // A bound of V by the homogeneous size alone, for a switched law's test V ≤ level deep inside
   // the level set without any power. With N = max_i |z_i|^{1/p_i}: |v_i| ≤ L_i N^{p_{i+1}},
   // L_0 = 0, L_i = l_i (1 + L_{i−1}^{m_i})^{q_i} (|w_i| ≤ |z_i|^{m_i} + |v_{i−1}|^{m_i} and
@@ -199,48 +249,45 @@ double NestedChain::pass(const double* z, double* u, double stop_above) const no
     if (u) *u = v;
     return V;
   }
-  // Stage 1: v_0 = 0, w_1 = ⌊z_1⌉^{m_1}, v_1 = −l_1 ⌊w_1⌉^{q_1}.
+  // Stage 1: v_0 = 0, w_1 = ⌊z_1⌉^{m_1}, v_1 = −l_1 ⌊w_1⌉^{q_1}. Carried from stage to stage:
+  // sv = sign(v_{i−1}) and t = t_{i−1} (|v_{i−1}| = l_{i−1} t^{vq_{i−1}}), with lt = log2 t
+  // taken only if a general power of t needs it.
   const double z1 = z[0];
   double sv = neg_sign(z1);  // sign(v_1)
-  double lt = 0.0;  // log2 t_1 = log2|z_1|, computed only where needed
+  double t = std::fabs(z1);  // t_1
+  double lt = 0.0;
   bool have_lt = false;
-  if constexpr (kWithV) {  // W_1 = |z_1|^{m_1+1}/(m_1+1); m_1 = c = 1 (the usual modified law) needs no power
-    double aA = 0.0;
-    if (sv != 0.0 && m[1] == 1.0) {
-      aA = std::fabs(z1);
-    } else if (sv != 0.0) {
-      lt = std::log2(std::fabs(z1));
-      have_lt = true;
-      aA = std::exp2(m[1] * lt);
-    }
-    add_W(1, stage_W(z1, 0.0, m[1], aA, 0.0));
+  if constexpr (kWithV) {  // W_1 = |z_1|^{m_1+1}/(m_1+1)
+    const double aA = sv == 0.0 ? 0.0 : pow_z[1](t, lt, have_lt);
+    add_W(1, stage_W(z1, 0.0, inv_n[1], w_coef[1].data(), aA, 0.0));
     if (V + waiting_lo > stop_above) return V + waiting_lo;  // a lower bound of V exceeds the caller's level
   }
-  if (sv != 0.0 && !have_lt && (kWithV || r == 1 || !unit_first)) lt = std::log2(std::fabs(z1));
   std::array<double, (R > 0 ? R : kMaxOrder) + 1> pz;  // |z_i|^{m_i}: independent of the chain, computed first
 #pragma GCC unroll 1
   for (int i = 2; i <= r; ++i) {
     const double zi = z[ix(i - 1)];
-    pz[ix(i)] = zi == 0.0 ? 0.0 : std::exp2(m[ix(i)] * std::log2(std::fabs(zi)));  // |z_i|^{m_i}
+    double lz = 0.0;
+    bool have_lz = false;
+    pz[ix(i)] = zi == 0.0 ? 0.0 : pow_z[ix(i)](std::fabs(zi), lz, have_lz);
   }
 #pragma GCC unroll 1
   for (int i = 2; i <= r; ++i) {
-    const double zi = z[ix(i - 1)], mi = m[ix(i)];
+    const double zi = z[ix(i - 1)];
     const double aA = pz[ix(i)];
-    double aB = 0.0;                                                                 // |v_{i−1}|^{m_i}
-    if (sv != 0.0) aB = (i == 2 && unit_first) ? k2 * std::fabs(z1) : std::exp2(log2_k[ix(i)] + e[ix(i)] * lt);
+    const double aB = sv == 0.0 ? 0.0 : pow_b[ix(i)](t, lt, have_lt);  // |v_{i−1}|^{m_i}
     const double A = std::copysign(aA, zi), B = sv * aB;
     if constexpr (kWithV) {
-      const double av = sv == 0.0 ? 0.0 : std::exp2(log2_l[ix(i - 1)] + vq[ix(i - 1)] * lt);  // |v_{i−1}|
-      add_W(i, stage_W(zi, sv * av, mi, aA, aB));
+      const double av = sv == 0.0 ? 0.0 : pow_v[ix(i - 1)](t, lt, have_lt);  // |v_{i−1}|
+      add_W(i, stage_W(zi, sv * av, inv_n[ix(i)], w_coef[ix(i)].data(), aA, aB));
       if (V + waiting_lo > stop_above) return V + waiting_lo;
     }
     const double w = A - B;  // w_i = ⌊z_i⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}
     sv = neg_sign(w);        // v_i = −l_i ⌊w_i⌉^{q_i}
-    if (sv != 0.0) lt = std::log2(std::fabs(w));
+    t = std::fabs(w);
+    have_lt = false;
   }
-  auto set_u = [&] {  // u = v_r (κ = −1/r: exactly ±l_r)
-    if (u) *u = sv == 0.0 ? 0.0 : (bounded ? sv * l[ix(r)] : sv * std::exp2(log2_l[ix(r)] + vq[ix(r)] * lt));
+  auto set_u = [&] {  // u = v_r = sign(v_r) l_r t_r^{vq_r} (κ = −1/r: exactly ±l_r)
+    if (u) *u = sv == 0.0 ? 0.0 : sv * pow_v[ix(r)](t, lt, have_lt);
   };
   if constexpr (kWithV) {
     if (waiting > 0.0) {
@@ -346,7 +393,8 @@ void NestedChain::gradient(State z, std::span<double> grad) const noexcept {
     const double zi = z[ix(i - 1)], mi = m[ix(i)];
     w[ix(i)] = sig(zi, mi) - sig(vprev, mi);
     v[ix(i)] = -l[ix(i)] * sig(w[ix(i)], q[ix(i)]);
-    const double Wi = stage_W(zi, vprev, mi, std::fabs(sig(zi, mi)), std::fabs(sig(vprev, mi)));
+    const double Wi =
+        stage_W(zi, vprev, inv_n[ix(i)], w_coef[ix(i)].data(), std::fabs(sig(zi, mi)), std::fabs(sig(vprev, mi)));
     const double di = delta[ix(i)];
     d[ix(i)] = di == 1.0 ? 1.0 : (Wi == 0.0 ? (di > 1.0 ? 0.0 : INFINITY) : di * std::pow(Wi, di - 1.0));
     vprev = v[ix(i)];

@@ -299,3 +299,75 @@ RC_GTEST_PROP(HomogeneousNorm, IsHomogeneousOfDegreeOne, ()) {
   dilate(w, eps, c.z, zd);
   RC_ASSERT(close(homogeneous_norm(w, cc, zd, i), eps * homogeneous_norm(w, cc, c.z, i), 1e-10));
 }
+
+// ChainPower: coef·x^e with the special exponents taken exactly (sqrt and products) and the
+// rest as exp2(log2 coef + e log2 x); both agree with std::pow to rounding, over a wide range.
+RC_GTEST_PROP(ChainPower, EqualsCoefTimesPow, ()) {
+  const double e = *rc::gen::element(0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 5.0 / 6.0, 6.0 / 5.0, 0.6, 1.25);
+  const double coef = *uniform(0.1, 30.0);
+  const double x = std::pow(2.0, *uniform(-60.0, 60.0)) * *uniform(1.0, 2.0);
+  const ChainPower p = ChainPower::of(e, coef, std::log2(coef));
+  double lx = 0.0;
+  bool have = false;
+  const double got = p(x, lx, have);
+  const double want = coef * std::pow(x, e);
+  // general kind: the error of exp2 grows with |e log2 x| (≤ 60 here); exact kinds: a few ulp
+  const double tol = p.kind == ChainPower::Kind::general ? 4e-14 : 4e-16;
+  RC_ASSERT(close(got, want, tol));
+  RC_ASSERT(p.special(x) == got || p.kind == ChainPower::Kind::general);
+}
+
+TEST(ChainPower, SnapsOnlyWithinRounding) {
+  EXPECT_EQ(ChainPower::of(0.5 + 3e-16, 1.0, 0.0).kind, ChainPower::Kind::root2);
+  EXPECT_EQ(ChainPower::of(0.5 + 3e-16, 1.0, 0.0).e, 0.5);
+  EXPECT_EQ(ChainPower::of(1.0 - 2e-16, 1.0, 0.0).kind, ChainPower::Kind::linear);
+  EXPECT_EQ(ChainPower::of(0.5 + 1e-12, 1.0, 0.0).kind, ChainPower::Kind::general);
+  EXPECT_EQ(ChainPower::of(1.0 / 3.0, 1.0, 0.0).kind, ChainPower::Kind::general);
+}
+
+// The algebra the fast pass relies on: for the modified law q_{i−1} m_i = (p_i/c)(c/p_i) = 1,
+// so every B_i (i ≥ 3) is linear in t_{i−1} = |w_{i−1}|, for every κ and c; and m_1 q_1 m_2 = 1
+// makes B_2 linear in |z_1| for Hong's law and for the modified law at c = 1.
+RC_GTEST_PROP(NestedChain, ExactExponentsTakeTheLinearKind, ()) {
+  const Case c = *hong_case(true);
+  RC_PRE(c.r >= 2);
+  const double cc = *rc::gen::element(1.0, *uniform(1.0, 4.0));
+  const HongModifiedLaw hm(c.r, c.kappa, c.l, cc);
+  const HongLaw h(c.r, c.kappa, c.l);
+  for (int i = 3; i <= c.r; ++i) RC_ASSERT(hm.chain().pow_b[static_cast<std::size_t>(i)].kind == ChainPower::Kind::linear);
+  RC_ASSERT(h.chain().pow_b[2].kind == ChainPower::Kind::linear);
+  if (cc == 1.0) RC_ASSERT(hm.chain().pow_b[2].kind == ChainPower::Kind::linear);
+}
+
+// The exponents of the laws people choose (κ = −1/4, −1/6, −1/3 ... make square roots and
+// squares appear) still give the paper's recursion, for u and V, alone and fused.
+RC_GTEST_PROP(HongModifiedLaw, AgreesWithTheRecursionAtSpecialExponents, ()) {
+  const int r = *rc::gen::inRange(1, 9);
+  const double kappa = *rc::gen::element(-0.25, -1.0 / 6.0, -1.0 / 3.0, -0.5, -0.125, -1.0 / 12.0);
+  RC_PRE(kappa >= -1.0 / r);
+  const double cc = *rc::gen::element(1.0, 1.5, 2.0);
+  const auto l = *hosm::testing::gains(r);
+  const auto z = *hosm::testing::state(r);
+  const HongModifiedLaw h(r, kappa, l, cc);
+  double V_ref = 0;
+  const double u_ref = reference::hm(z, kappa, l, cc, &V_ref);
+  double u = 0.0;
+  const double V = h.value_with_control(z, &u);
+  RC_ASSERT(u == h.control(z));
+  RC_ASSERT(close(u, u_ref, 1e-9, 1e-200));
+  RC_ASSERT(close(V, V_ref, 1e-7, 1e-200));
+}
+
+RC_GTEST_PROP(HongLaw, AgreesWithTheRecursionAtSpecialExponents, ()) {
+  const int r = *rc::gen::inRange(1, 9);
+  const double kappa = *rc::gen::element(-0.25, -1.0 / 6.0, -1.0 / 3.0, -0.5, 0.25, 1.0 / 6.0, 0.5);
+  RC_PRE(std::fabs(kappa) <= 1.0 / r);
+  const auto l = *hosm::testing::gains(r);
+  const auto z = *hosm::testing::state(r);
+  const HongLaw h(r, kappa, l);
+  double u = 0.0;
+  const double V = h.value_with_control(z, &u);
+  RC_ASSERT(u == h.control(z));
+  RC_ASSERT(close(u, reference::hong(z, kappa, l), 1e-9, 1e-200));
+  RC_ASSERT(close(V, reference::hong_V(z, kappa, l), 1e-7, 1e-200));
+}

@@ -8,6 +8,7 @@
 // with, for Hong,  m_i = β_{i−1}, q_i = (p_i+κ)/(p_i β_{i−1}), δ_i = 1, and for the modified
 // law  m_i = c/p_i, q_i = (p_i+κ)/c, δ_i = (c+1)/(c+p_i).
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -16,6 +17,39 @@
 #include "hosm/law.hpp"
 
 namespace hosm {
+
+/// x ↦ coef·x^e for x > 0, as one pass of a nested law takes it. The exponents the laws produce
+/// are often 0, 1, 2, 3 or multiples of 1/4 below 1 (every B_i of the modified law is linear
+/// in t_{i−1}, since q_{i−1} m_i = 1; κ = −1/4 and −1/6 give square roots): those are taken
+/// with multiplications and sqrt, correctly rounded and four times faster than the general
+/// exp2(log2 coef + e log2 x), which serves the rest.
+struct ChainPower {
+  enum class Kind : std::uint8_t { one, linear, square, cube, root2, linear_root2, root4, root2_root4, general };
+  Kind kind = Kind::general;
+  double e = 0.0;          // the exponent
+  double coef = 1.0;       // the constant factor
+  double log2_coef = 0.0;  // log2 coef, for the general kind
+  /// Classifies e; an exponent within 1e-14 of a special value is that value (the laws' exponents
+  /// are rationals computed in floating point, a few ulp off).
+  [[nodiscard]] static ChainPower of(double e, double coef, double log2_coef);
+  /// coef·x^e for x > 0; lx = log2 x, computed on first need (have_lx), so that two general
+  /// powers of one x share one log2.
+  [[nodiscard]] double operator()(double x, double& lx, bool& have_lx) const noexcept {
+    // The two kinds every pass takes are inline; the rest share one out-of-line copy, which
+    // keeps the unrolled passes small (they run between physics steps, with cold caches).
+    if (kind == Kind::general) {
+      if (!have_lx) {
+        lx = std::log2(x);
+        have_lx = true;
+      }
+      return std::exp2(log2_coef + e * lx);
+    }
+    if (kind == Kind::linear) return coef * x;
+    return special(x);
+  }
+  /// coef·x^e for the kinds other than general and linear.
+  [[nodiscard]] double special(double x) const noexcept;
+};
 
 /// The exponents and gains of one nested law, shared by Hong's and the modified law.
 struct NestedChain {
@@ -29,13 +63,14 @@ struct NestedChain {
   double degree_v = 0.0;                      // homogeneity degree of V
   // Fast-path data (precomputed at construction, see nested.cpp).
   std::array<double, kMaxOrder + 1> log2_l{};  // log2 l_i
-  std::array<double, kMaxOrder + 1> log2_k{};  // log2 of l_{i−1}^{m_i}, the gain inside B_i
-  std::array<double, kMaxOrder + 1> vq{};      // |v_i| = l_i t_i^{vq_i}, t_1 = |z_1|, t_i = |w_i| (i ≥ 2)
-  std::array<double, kMaxOrder + 1> e{};       // |B_i| = |v_{i−1}|^{m_i} = l_{i−1}^{m_i} t_{i−1}^{e_i}
+  // The powers one pass takes, each coef·x^e for x > 0 (t_1 = |z_1|, t_i = |w_i| for i ≥ 2):
+  std::array<ChainPower, kMaxOrder + 1> pow_z{};  // |z_i|^{m_i}
+  std::array<ChainPower, kMaxOrder + 1> pow_v{};  // |v_i| = l_i t_i^{vq_i} (vq_1 = m_1 q_1, vq_i = q_i)
+  std::array<ChainPower, kMaxOrder + 1> pow_b{};  // |B_i| = |v_{i−1}|^{m_i} = l_{i−1}^{m_i} t_{i−1}^{vq_{i−1} m_i}
   std::array<double, kMaxOrder + 1> inv_p{};
-  double k2 = 0.0;          // l_1^{m_2}
-  bool unit_first = false;  // m_1 q_1 m_2 = 1: B_2 = −l_1^{m_2} z_1 exactly (Hong's law, and c = 1)
-  bool bounded = false;  // κ = −1/r: u = ±l_r (degree 0)
+  std::array<double, kMaxOrder + 1> inv_n{};  // 1/(m_i + 1)
+  static constexpr int kSeriesTerms = 40;     // W_i near z_i = v_{i−1}: the series of nested.cpp
+  std::array<std::array<double, kSeriesTerms>, kMaxOrder + 1> w_coef{};  // C(m_i+1, k)/(m_i+1), k ≥ 2
   bool linear = false;  // κ = 0: every power is 1 and the law is exactly linear
   std::array<std::uint32_t, kMaxOrder + 1> exp_lo{}, exp_span{};  // fast range test per z_i
   int safe_log2 = 0;
