@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "hosm/hong.hpp"
+
 namespace hosm {
 
 SwitchedLaw::SwitchedLaw(std::shared_ptr<const Law> outer, std::shared_ptr<const Law> inner,
@@ -15,6 +17,12 @@ SwitchedLaw::SwitchedLaw(std::shared_ptr<const Law> outer, std::shared_ptr<const
     throw std::invalid_argument("switched: the two laws and the switching function must have the same order");
   if (!std::isfinite(level) || !(level > 0.0)) throw std::invalid_argument("level: must be positive and finite");
   paired_ = switching_->paired_law() == inner_.get();
+  const auto* in = dynamic_cast<const NestedLaw*>(inner_.get());
+  const auto* out = dynamic_cast<const NestedLaw*>(outer_.get());
+  if (paired_ && in != nullptr && out != nullptr) {
+    near_ = &in->chain();
+    far_ = &out->chain();
+  }
 }
 
 int SwitchedLaw::active_branch(State z) const noexcept { return switching_->value(z) <= level_ ? 1 : 0; }
@@ -22,6 +30,11 @@ int SwitchedLaw::active_branch(State z) const noexcept { return switching_->valu
 double SwitchedLaw::control(State z) const noexcept {
   // U(z) = outer(z) if V(z) > level, inner(z) if V(z) ≤ level (Theorems of §4.1 and §4.2).
   // When V is the inner law's own Lyapunov function both come from one pass.
+  if (near_ != nullptr) {  // the same calls without the two virtual dispatches
+    double u = 0.0;
+    const double V = near_->evaluate(z, &u, level_);
+    return V <= level_ ? u : far_->control(z);
+  }
   if (paired_) {
     double u = 0.0;
     const double V = switching_->value_with_control(z, &u, level_);

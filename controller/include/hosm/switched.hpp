@@ -13,6 +13,8 @@
 
 namespace hosm {
 
+struct NestedChain;
+
 class SwitchedLaw final : public Law {
  public:
   SwitchedLaw(std::shared_ptr<const Law> outer, std::shared_ptr<const Law> inner,
@@ -37,6 +39,9 @@ class SwitchedLaw final : public Law {
   double level_;
   std::string label_;
   bool paired_ = false;  // switching_ is inner_'s own Lyapunov function: V and u in one pass
+  // Both laws nested (Hong's or the modified law) and paired: their chains, called directly.
+  const NestedChain* near_ = nullptr;
+  const NestedChain* far_ = nullptr;
 };
 
 }  // namespace hosm
