@@ -1,10 +1,13 @@
 // The nested signed-power construction shared by Hong's law (Theorem 2) and the modified law
 // (Theorem 3); see hong.hpp for the formulas.
 //
-// Numerics. control() is on the hot path: it works in base-2 logarithms so that each stage costs
-// one log2 of |z_i|, the two powers ⌊z_i⌉^{m_i}, ⌊v_{i−1}⌉^{m_i} (one exp2 each) and one log2 of
-// |w_i|, with log2|v_i| = log2 l_i + q_i log2|w_i| carried to the next stage (no pow, no v_i
-// itself), and stage 2 needs no power of z_1 when m_1 q_1 m_2 = 1 (see finalize()).
+// Numerics. control() is on the hot path, and runs between physics steps, where its latency is
+// what counts. Each stage takes two powers, |z_i|^{m_i} and |v_{i−1}|^{m_i}, the second one
+// straight from t_{i−1} = |w_{i−1}| (|v_{i−1}| = l_{i−1} t_{i−1}^{q_{i−1}}, so no v_i is formed
+// and no pow is called). A power is a product or a square root when its exponent allows
+// (ChainPower: every |v_{i−1}|^{m_i} of the modified law is linear in t_{i−1}, stage 2 of
+// Hong's law too, and κ = −1/4 or −1/6 give square roots), and exp2(log2 coef + e log2 x)
+// otherwise, with base-2 logarithms taken at most once per magnitude.
 // Finite outputs for every finite input come from the homogeneity itself: when the
 // homogeneous size ρ = max_i |z_i|^{1/p_i} is far from 1 (where powers would overflow or
 // underflow), the law is evaluated at the normalised point ζ_{1/ρ} z and scaled back by
@@ -201,10 +204,10 @@ bool NestedChain::surely_at_most(const double* z, double level) const noexcept {
   return log2_size_bound + degree_v * t <= exponent_of(level);
 }
 
-// One pass through the stages (z within the safe range). Only sign(v_{i−1}) and log2 t_{i−1} are
+// One pass through the stages (z within the safe range). Only sign(v_{i−1}) and t_{i−1} are
 // carried between stages, with |v_{i−1}| = l_{i−1} t_{i−1}^{vq} (t_1 = |z_1|, t_i = |w_i|), so that
-// A_i = ⌊z_i⌉^{m_i} and B_i = ⌊v_{i−1}⌉^{m_i} = sign(v_{i−1}) l_{i−1}^{m_i} t_{i−1}^{e_i} cost one
-// exp2 each and every stage one log2 (none at all for B_2 when unit_first). kWithV adds
+// A_i = ⌊z_i⌉^{m_i} and B_i = ⌊v_{i−1}⌉^{m_i} = sign(v_{i−1}) l_{i−1}^{m_i} t_{i−1}^{vq m_i} are one
+// ChainPower each (pow_z, pow_b), log2 t_{i−1} taken only if a general power needs it. kWithV adds
 // V = Σ W_i^{δ_i} from the same powers (|z|^{m+1} = |z||A|, |v|^{m+1} = |v||B|), stopping early
 // once V exceeds stop_above. The u computations are the same instructions in both
 // instantiations, so evaluate() returns bit for bit the u of control().
