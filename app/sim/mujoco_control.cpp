@@ -1,5 +1,6 @@
 #include "sim/mujoco_control.hpp"
 
+#include <cfloat>
 #include <cmath>
 #include <cstdio>
 #include <mutex>
@@ -66,6 +67,12 @@ ControlledRun::ControlledRun(const mjModel* m, mjData* d, const PlantLayout& lay
   traj_.r = lay_.order;
   traj_.has_V = cfg_.lyapunov != nullptr;
   traj_.switched = cfg_.switched;
+  // The hot path's limits: |z_i| ≤ limit and finite (an infinite limit still rejects inf and NaN).
+  for (int i = 0; i < kMaxOrder; ++i) {
+    const double lim = i < lay_.order ? cfg_.limits.of(i) : INFINITY;
+    limit_[i] = std::isfinite(lim) ? lim : DBL_MAX;
+  }
+  u_limit_ = std::isfinite(cfg_.limits.control) ? cfg_.limits.control : DBL_MAX;
 }
 
 void ControlledRun::reserve(double duration) {
@@ -100,38 +107,45 @@ void ControlledRun::on_control(mjData* d) noexcept {
   if (d->time >= static_cast<double>(next_k_) * period - 1e-9 * period) {
     double z[kMaxOrder];
     read_z(d, z);
-    const State zs(z, static_cast<std::size_t>(lay_.order));
+    const int r = lay_.order;
     while (static_cast<double>(next_k_) * period <= d->time + 1e-9 * period) ++next_k_;
     ++evaluations_;
-    u_ = cfg_.law->control(zs);
+    u_ = cfg_.law->control(State(z, static_cast<std::size_t>(r)));
     if (--until_record_ == 0) {
       // A recorded sample keeps t, z and u; V and the active branch are functions of z alone
       // (the laws are memoryless), so complete_trajectory() fills them after the run, outside
-      // the physics loop.
+      // the physics loop. (reserve() keeps push_back from allocating.)
       until_record_ = cfg_.record_every;
-      Sample s;
+      Sample& s = traj_.samples.emplace_back();
       s.t = d->time;
-      s.z.assign(z, z + lay_.order);
+      s.z.assign(z, z + r);
       s.u = u_;
       s.V = NAN;
-      traj_.samples.push_back(s);
     }
-    for (int i = 0; i < lay_.order; ++i) {
-      if (!std::isfinite(z[i])) {
-        fail("non-finite state z" + std::to_string(i + 1));
-        break;
-      }
-      if (std::fabs(z[i]) > cfg_.limits.of(i)) {
-        fail("|z" + std::to_string(i + 1) + "| = " + num(std::fabs(z[i])) + " beyond " + limit_name(i) + " = " +
-             num(cfg_.limits.of(i)));
-        break;
-      }
-    }
-    if (!std::isfinite(u_) || std::fabs(u_) > cfg_.limits.control)
-      fail("|u| = " + num(std::fabs(u_)) + " beyond limits.control = " + num(cfg_.limits.control));
+    // One test for every limit (NaN fails every comparison); the message is built out of line.
+    bool ok = std::fabs(u_) <= u_limit_;
+    for (int i = 0; i < r; ++i) ok &= std::fabs(z[i]) <= limit_[i];
+    if (!ok) [[unlikely]]
+      report_limits(z);
   }
   const double t = d->time;
   d->ctrl[lay_.actuator] = gamma_(t) * u_ + phi_(t);
+}
+
+void ControlledRun::report_limits(const double* z) noexcept {
+  for (int i = 0; i < lay_.order; ++i) {
+    if (!std::isfinite(z[i])) {
+      fail("non-finite state z" + std::to_string(i + 1));
+      break;
+    }
+    if (std::fabs(z[i]) > cfg_.limits.of(i)) {
+      fail("|z" + std::to_string(i + 1) + "| = " + num(std::fabs(z[i])) + " beyond " + limit_name(i) + " = " +
+           num(cfg_.limits.of(i)));
+      break;
+    }
+  }
+  if (!std::isfinite(u_) || std::fabs(u_) > cfg_.limits.control)
+    fail("|u| = " + num(std::fabs(u_)) + " beyond limits.control = " + num(cfg_.limits.control));
 }
 
 void ControlledRun::check_state(const mjData* d) noexcept {

@@ -12,6 +12,8 @@
 // is held; the callbacks from RK4 stages (d->time inside a step) only re-apply the held ctrl.
 #include <mujoco/mujoco.h>
 
+#include <cfloat>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -80,6 +82,8 @@ class ControlledRun {
   friend void control_trampoline(const mjModel* m, mjData* d);
   void on_control(mjData* d) noexcept;
   void check_state(const mjData* d) noexcept;
+  /// The message for a sample beyond the limits (or not finite): out of the hot path.
+  [[gnu::cold, gnu::noinline]] void report_limits(const double* z) noexcept;
   void fail(std::string why) noexcept;
 
   const mjModel* m_;
@@ -95,6 +99,8 @@ class ControlledRun {
   std::size_t completed_ = 0;  // samples whose V and branch are filled
   Signal gamma_, phi_;          // this run's own evaluators (signals may keep state)
   int warn_base_[mjNWARNING] = {};
+  double limit_[kMaxOrder] = {};  // |z_i| limits, finite (DBL_MAX for none)
+  double u_limit_ = DBL_MAX;      // |u| limit, finite
   std::optional<std::string> reason_;
 };
 
