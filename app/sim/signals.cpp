@@ -173,11 +173,34 @@ void Signal::eval3(double mid, double half, double out[3]) {
   out[2] = (*this)(mid + half);
 }
 
+namespace {
+
+// sin a and cos a of the last argument seen on this thread. The input disturbance evaluates
+// γ(t) and φ(t) at the same t in the control callback, and the paper's pair (3 + cos t, sin t)
+// shares its argument: one sincos serves both. glibc's sincos gives the same bits as sin and
+// cos (the demo's trajectory is unchanged by this cache).
+struct SinCosMemo {
+  double a = NAN, s = 0.0, c = 1.0;
+  void at(double x) noexcept {
+    if (x != a) {
+      ::sincos(x, &s, &c);
+      a = x;
+    }
+  }
+};
+thread_local SinCosMemo tl_sincos;
+
+}  // namespace
+
 double Signal::eval(const SignalSpec& s, std::size_t& slot, double t) {
   switch (s.kind) {
     case SignalSpec::Kind::constant: return s.value;
-    case SignalSpec::Kind::sine: return s.offset + s.amplitude * std::sin(s.omega * t + s.phase);
-    case SignalSpec::Kind::cosine: return s.offset + s.amplitude * std::cos(s.omega * t + s.phase);
+    case SignalSpec::Kind::sine:
+      tl_sincos.at(s.omega * t + s.phase);
+      return s.offset + s.amplitude * tl_sincos.s;
+    case SignalSpec::Kind::cosine:
+      tl_sincos.at(s.omega * t + s.phase);
+      return s.offset + s.amplitude * tl_sincos.c;
     case SignalSpec::Kind::square: {
       const double x = (t - s.delay) / s.period;
       const double frac = x - std::floor(x);
