@@ -126,6 +126,24 @@ TEST(Chain, SquareWaveJumpsAreHonoured) {
   EXPECT_NEAR(res.final_z[0], 0.3, 1e-12);
 }
 
+// Sinusoids share one sincos per argument (the callback's γ = 3 + cos t and φ = sin t): the
+// values are exactly std::sin and std::cos, whatever the order, repeats and interleaving.
+TEST(Signals, SinusoidsAreExactlySinAndCosWhateverTheOrder) {
+  Signal g(SignalSpec::cosine(1.0, 1.0, 3.0)), f(SignalSpec::sine(1.0, 1.0, 0.0));
+  Signal other(SignalSpec::sine(2.0, 3.0, 0.5, 0.25));
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 2000; ++k) {
+    const double t = 1e-3 * static_cast<double>(rng() % 100000);
+    const int order = static_cast<int>(rng() % 3);
+    const double a = order == 0 ? g(t) : f(t), b = order == 0 ? f(t) : g(t);
+    const double gv = order == 0 ? a : b, fv = order == 0 ? b : a;
+    EXPECT_EQ(gv, 3.0 + 1.0 * std::cos(1.0 * t + 0.0));
+    EXPECT_EQ(fv, 0.0 + 1.0 * std::sin(1.0 * t + 0.0));
+    if (order == 2) EXPECT_EQ(other(t), 0.5 + 2.0 * std::sin(3.0 * t + 0.25));
+    EXPECT_EQ(g(t), gv);  // a repeat at the same t
+  }
+}
+
 TEST(Signals, NoiseIsDeterministicForASeed) {
   // mt19937_64 is fully specified by the standard and the mapping is exact arithmetic, so these
   // values are the same on every platform.
