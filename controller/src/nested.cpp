@@ -44,16 +44,28 @@ inline double w_series(double x, const double* c) {
   return sum;
 }
 
+// The same series when c_2..c_17 are enough for every |x| < 0.1 (NestedChain::w_fixed):
+// Estrin's scheme, four levels of independent products, no loop and no exit test.
+inline double w_series_fixed(double x, const double* c) {
+  const double x2 = x * x, x4 = x2 * x2, x8 = x4 * x4;
+  const double* a = c + 2;  // a_j = c_{j+2}, j = 0..15
+  const double b0 = a[0] + a[1] * x, b1 = a[2] + a[3] * x, b2 = a[4] + a[5] * x, b3 = a[6] + a[7] * x;
+  const double b4 = a[8] + a[9] * x, b5 = a[10] + a[11] * x, b6 = a[12] + a[13] * x, b7 = a[14] + a[15] * x;
+  const double d0 = b0 + b1 * x2, d1 = b2 + b3 * x2, d2 = b4 + b5 * x2, d3 = b6 + b7 * x2;
+  const double e0 = d0 + d1 * x4, e1 = d2 + d3 * x4;
+  return x2 * (e0 + e1 * x8);
+}
+
 // W = ∫_v^z (⌊s⌉^m − ⌊v⌉^m) ds ≥ 0 (eq. f_W) from the powers the stage already has:
 // az = |z|, aA = |z|^m, av = |v|, aB = |v|^m, so |z|^{m+1} = az·aA and |v|^{m+1} = av·aB;
 // inv_n = 1/(m+1) and c the series coefficients of the stage.
 // Near z = v the closed form cancels; with z = v(1 + x) the series of g keeps it exact.
-inline double stage_W(double z, double v, double inv_n, const double* c, double aA, double aB) {
+inline double stage_W(double z, double v, double inv_n, const double* c, bool fixed, double aA, double aB) {
   const double az = std::fabs(z), av = std::fabs(v);
   if (v == 0.0) return az * aA * inv_n;
   if (z == v) return 0.0;
   const double x = (z - v) / v;
-  if (std::fabs(x) < 0.1) return av * aB * std::max(0.0, w_series(x, c));
+  if (std::fabs(x) < 0.1) return av * aB * std::max(0.0, fixed ? w_series_fixed(x, c) : w_series(x, c));
   return std::max(0.0, (az * aA - av * aB) * inv_n - std::copysign(aB, v) * (z - v));
 }
 
@@ -114,6 +126,22 @@ void NestedChain::finalize() {
     inv_n[ix(i)] = 1.0 / n;
     w_coef[ix(i)][2] = (n - 1.0) / 2.0;
     for (int k = 3; k < kSeriesTerms; ++k) w_coef[ix(i)][ix(k)] = w_coef[ix(i)][ix(k - 1)] * (n - (k - 1)) / k;
+    // Is the fixed polynomial enough? For |x| ≤ 0.1 the neglected terms are at most
+    // x² Σ_{k>17} |c_k| 0.1^{k−2}, and g(x) ≥ x² min_{|x|≤0.1} g(x)/x² (on a fine grid, with
+    // every coefficient): their ratio must stay below 2^-56.
+    {
+      const auto& c = w_coef[ix(i)];
+      double tail = 0.0, p = std::pow(0.1, kFixedSeriesTerms);  // 0.1^{k−2} at k = 18
+      for (int k = kFixedSeriesTerms + 2; k < kSeriesTerms; ++k, p *= 0.1) tail += std::fabs(c[ix(k)]) * p;
+      double gmin = INFINITY;
+      for (int j = -200; j <= 200; ++j) {
+        const double x = 0.1 * j / 200.0;
+        double s = 0.0, xp = 1.0;
+        for (int k = 2; k < kSeriesTerms; ++k, xp *= x) s += c[ix(k)] * xp;
+        gmin = std::min(gmin, s);
+      }
+      w_fixed[ix(i)] = gmin > 0.0 && tail <= 0x1p-56 * gmin;
+    }
     dmax = std::max(dmax, weights.p(i) * (m[ix(i)] + 1.0));
     if (i >= 2) gain_margin = std::max(gain_margin, m[ix(i)] * std::fabs(std::log2(l[ix(i - 1)])));
   }
@@ -262,7 +290,7 @@ double NestedChain::pass(const double* z, double* u, double stop_above) const no
   bool have_lt = false;
   if constexpr (kWithV) {  // W_1 = |z_1|^{m_1+1}/(m_1+1)
     const double aA = sv == 0.0 ? 0.0 : pow_z[1](t, lt, have_lt);
-    add_W(1, stage_W(z1, 0.0, inv_n[1], w_coef[1].data(), aA, 0.0));
+    add_W(1, stage_W(z1, 0.0, inv_n[1], w_coef[1].data(), w_fixed[1], aA, 0.0));
     if (V + waiting_lo > stop_above) return V + waiting_lo;  // a lower bound of V exceeds the caller's level
   }
   std::array<double, (R > 0 ? R : kMaxOrder) + 1> pz;  // |z_i|^{m_i}: independent of the chain, computed first
@@ -281,7 +309,7 @@ double NestedChain::pass(const double* z, double* u, double stop_above) const no
     const double A = std::copysign(aA, zi), B = sv * aB;
     if constexpr (kWithV) {
       const double av = sv == 0.0 ? 0.0 : pow_v[ix(i - 1)](t, lt, have_lt);  // |v_{i−1}|
-      add_W(i, stage_W(zi, sv * av, inv_n[ix(i)], w_coef[ix(i)].data(), aA, aB));
+      add_W(i, stage_W(zi, sv * av, inv_n[ix(i)], w_coef[ix(i)].data(), w_fixed[ix(i)], aA, aB));
       if (V + waiting_lo > stop_above) return V + waiting_lo;
     }
     const double w = A - B;  // w_i = ⌊z_i⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}
@@ -397,7 +425,8 @@ void NestedChain::gradient(State z, std::span<double> grad) const noexcept {
     w[ix(i)] = sig(zi, mi) - sig(vprev, mi);
     v[ix(i)] = -l[ix(i)] * sig(w[ix(i)], q[ix(i)]);
     const double Wi =
-        stage_W(zi, vprev, inv_n[ix(i)], w_coef[ix(i)].data(), std::fabs(sig(zi, mi)), std::fabs(sig(vprev, mi)));
+        stage_W(zi, vprev, inv_n[ix(i)], w_coef[ix(i)].data(), w_fixed[ix(i)], std::fabs(sig(zi, mi)),
+                std::fabs(sig(vprev, mi)));
     const double di = delta[ix(i)];
     d[ix(i)] = di == 1.0 ? 1.0 : (Wi == 0.0 ? (di > 1.0 ? 0.0 : INFINITY) : di * std::pow(Wi, di - 1.0));
     vprev = v[ix(i)];

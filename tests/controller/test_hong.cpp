@@ -371,3 +371,28 @@ RC_GTEST_PROP(HongLaw, AgreesWithTheRecursionAtSpecialExponents, ()) {
   RC_ASSERT(close(u, reference::hong(z, kappa, l), 1e-9, 1e-200));
   RC_ASSERT(close(V, reference::hong_V(z, kappa, l), 1e-7, 1e-200));
 }
+
+// Near a sliding surface (z_2 = v_1 (1 + x), |x| < 0.1) W_2 = |v_1|^{n} g(x) with
+// g(x) = ((1+x)^n − 1 − n x)/n, n = m_2 + 1, is taken from its series (a fixed Estrin
+// polynomial or the adaptive loop): it matches g summed to 80 terms in long double.
+RC_GTEST_PROP(HongLaw, LyapunovSeriesNearTheSlidingSurfaceIsExact, ()) {
+  const double kappa = *uniform(-0.5, 0.5);
+  const double x = *uniform(-0.0999, 0.0999);
+  RC_PRE(x != 0.0);
+  const double l[] = {16.0, 3.0};  // a power of two: v_1 = −16 exactly, W_2 dominates V
+  const HongLaw h(2, kappa, l);
+  const double m1 = h.beta(0), m2 = h.beta(1), n = m2 + 1.0;
+  const double v1 = -l[0];  // z_1 = 1
+  const double z[] = {1.0, v1 * (1.0 + x)};
+  const long double xe = (static_cast<long double>(z[1]) - v1) / v1;  // the x that z_2 represents
+  long double g = 0.0L, c = (n - 1.0L) / 2.0L, xp = xe * xe;
+  for (int k = 2; k < 80; ++k) {
+    g += c * xp;
+    c *= (n - k) / (k + 1.0L);
+    xp *= xe;
+  }
+  const long double W2 = std::pow(static_cast<long double>(l[0]), static_cast<long double>(n)) * g;
+  const long double W1 = 1.0L / (m1 + 1.0L);
+  // to a few ulp of V (a wrong coefficient or a truncated tail would be off by ~|x| W_2)
+  RC_ASSERT(close(h.value(z), static_cast<double>(W1 + W2), 4e-15));
+}

@@ -71,6 +71,8 @@ struct NestedChain {
   std::array<double, kMaxOrder + 1> inv_n{};  // 1/(m_i + 1)
   static constexpr int kSeriesTerms = 40;     // W_i near z_i = v_{i−1}: the series of nested.cpp
   std::array<std::array<double, kSeriesTerms>, kMaxOrder + 1> w_coef{};  // C(m_i+1, k)/(m_i+1), k ≥ 2
+  static constexpr int kFixedSeriesTerms = 16;  // c_2..c_17: one fixed polynomial when that is enough
+  std::array<bool, kMaxOrder + 1> w_fixed{};     // stage i: c_2..c_17 reach 2^-56 for every |x| < 0.1
   bool linear = false;  // κ = 0: every power is 1 and the law is exactly linear
   std::array<std::uint32_t, kMaxOrder + 1> exp_lo{}, exp_span{};  // fast range test per z_i
   int safe_log2 = 0;
