@@ -26,11 +26,13 @@ RobustLaw::RobustLaw(std::shared_ptr<const Law> nominal, PlantBounds bounds, dou
   bounds_.validate();
   if (!std::isfinite(P) || P < 1.0) throw std::invalid_argument("P: Theorem 4 needs P >= 1");
   if (!std::isfinite(Q) || Q < 1.0) throw std::invalid_argument("Q: Theorem 4 needs Q >= 1");
+  gain_ = P_ / bounds_.gamma_m;  // (no division per call)
+  offset_ = P_ * Q_ * bounds_.phibar / bounds_.gamma_m;
 }
 
 double RobustLaw::from_nominal(double omega) const noexcept {
   // u = P (ω + Q φ̄ sign ω) / γ_m (eq. transf, Theorem 4).
-  const double mag = P_ * (std::fabs(omega) + Q_ * bounds_.phibar) / bounds_.gamma_m;
+  const double mag = gain_ * std::fabs(omega) + offset_;
   return sign0(omega) * (std::isfinite(mag) ? mag : DBL_MAX);
 }
 

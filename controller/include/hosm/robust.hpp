@@ -44,6 +44,7 @@ class RobustLaw final : public Law {
   std::shared_ptr<const Law> nominal_;
   PlantBounds bounds_;
   double P_, Q_;
+  double gain_ = 1.0, offset_ = 0.0;  // P/γ_m and P Q φ̄/γ_m: u = sign(ω)(gain |ω| + offset)
 };
 
 }  // namespace hosm
