@@ -64,8 +64,10 @@ inline double stage_W(double z, double v, double inv_n, const double* c, bool fi
   const double az = std::fabs(z), av = std::fabs(v);
   if (v == 0.0) return az * aA * inv_n;
   if (z == v) return 0.0;
-  const double x = (z - v) / v;
-  if (std::fabs(x) < 0.1) return av * aB * std::max(0.0, fixed ? w_series_fixed(x, c) : w_series(x, c));
+  if (std::fabs(z - v) < 0.1 * av) {  // |x| < 0.1 for x = (z − v)/v (the division only here)
+    const double x = (z - v) / v;
+    return av * aB * std::max(0.0, fixed ? w_series_fixed(x, c) : w_series(x, c));
+  }
   return std::max(0.0, (az * aA - av * aB) * inv_n - std::copysign(aB, v) * (z - v));
 }
 
