@@ -13,6 +13,11 @@ target_include_directories(hosm_controller PUBLIC
 target_compile_features(hosm_controller PUBLIC cxx_std_20)
 target_link_libraries(hosm_controller PUBLIC Eigen3::Eigen)
 target_compile_options(hosm_controller PRIVATE -Wall -Wextra -Wpedantic)
+# The laws call exp2/log2 several times per evaluation, between physics steps where branch
+# predictions are cold: calling through the GOT saves the PLT's extra jump per call.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(hosm_controller PRIVATE -fno-plt)
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
