@@ -21,7 +21,7 @@ namespace hosm {
 /// x ↦ coef·x^e for x > 0, as one pass of a nested law takes it. The exponents the laws produce
 /// are often 0, 1, 2, 3 or multiples of 1/4 below 1 (every B_i of the modified law is linear
 /// in t_{i−1}, since q_{i−1} m_i = 1; κ = −1/4 and −1/6 give square roots): those are taken
-/// with multiplications and sqrt, correctly rounded and about three times faster than the general
+/// with multiplications and sqrt, to an ulp or two and about three times faster than the general
 /// exp2(log2 coef + e log2 x), which serves the rest.
 struct ChainPower {
   enum class Kind : std::uint8_t { one, linear, square, cube, root2, linear_root2, root4, root2_root4, general };
