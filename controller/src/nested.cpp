@@ -154,14 +154,12 @@ void NestedChain::finalize() {
   // and for the modified law at c = 1; q_r = 0 at κ = −1/r (u = ±l_r). Every such exponent comes
   // out of the arithmetic a few ulp from its value, and ChainPower::of snaps it (checked by the
   // tests against std::pow).
+  auto vq = [&](int i) { return i == 1 ? m[1] * q[1] : q[ix(i)]; };
   for (int i = 1; i <= r; ++i) {
-    const double vq = i == 1 ? m[1] * q[1] : q[ix(i)];
     pow_z[ix(i)] = ChainPower::of(m[ix(i)], 1.0, 0.0);
-    pow_v[ix(i)] = ChainPower::of(vq, l[ix(i)], log2_l[ix(i)]);
-    if (i >= 2) {
-      const double vq_prev = i == 2 ? m[1] * q[1] : q[ix(i - 1)];
-      pow_b[ix(i)] = ChainPower::of(vq_prev * m[ix(i)], std::pow(l[ix(i - 1)], m[ix(i)]), m[ix(i)] * log2_l[ix(i - 1)]);
-    }
+    pow_v[ix(i)] = ChainPower::of(vq(i), l[ix(i)], log2_l[ix(i)]);
+    if (i >= 2)
+      pow_b[ix(i)] = ChainPower::of(vq(i - 1) * m[ix(i)], std::pow(l[ix(i - 1)], m[ix(i)]), m[ix(i)] * log2_l[ix(i - 1)]);
   }
   // A bound of V by the homogeneous size alone, for a switched law's test V ≤ level deep inside
   // the level set without any power. With N = max_i |z_i|^{1/p_i}: |v_i| ≤ L_i N^{p_{i+1}},
