@@ -7,16 +7,18 @@
 
 namespace hosm {
 
+detail::StateRescaling::StateRescaling(double tau, int r) {
+  if (!std::isfinite(tau) || !(tau > 0.0)) throw std::invalid_argument("tau: must be positive and finite");
+  for (int i = 1; i <= r; ++i) factor_[static_cast<std::size_t>(i)] = std::pow(tau, 1 - i);
+}
+
 TimeRescaledLaw::TimeRescaledLaw(std::shared_ptr<const Law> base, double tau) : base_(std::move(base)), tau_(tau) {
   if (!base_) throw std::invalid_argument("rescale: no base law");
-  if (!std::isfinite(tau) || !(tau > 0.0)) throw std::invalid_argument("tau: must be positive and finite");
-  for (int i = 1; i <= base_->order(); ++i) inv_pow_[static_cast<std::size_t>(i)] = std::pow(tau, 1 - i);
+  scale_ = detail::StateRescaling(tau, base_->order());
   tau_r_ = std::pow(tau, base_->order());
 }
 
-void TimeRescaledLaw::rescale_state(State z, std::span<double> out) const noexcept {
-  for (std::size_t i = 0; i < z.size(); ++i) out[i] = z[i] * inv_pow_[i + 1];  // z̄_i = τ^{1−i} z_i
-}
+void TimeRescaledLaw::rescale_state(State z, std::span<double> out) const noexcept { scale_.apply(z, out.data()); }
 
 double TimeRescaledLaw::control(State z) const noexcept {
   std::array<double, kMaxOrder> y;  // (the first z.size() entries are written)
@@ -46,24 +48,22 @@ std::string TimeRescaledLaw::describe() const {
   return s.str();
 }
 
-TimeRescaledLyapunov::TimeRescaledLyapunov(std::shared_ptr<const Lyapunov> base, double tau)
-    : base_(std::move(base)), tau_(tau) {
+TimeRescaledLyapunov::TimeRescaledLyapunov(std::shared_ptr<const Lyapunov> base, double tau) : base_(std::move(base)) {
   if (!base_) throw std::invalid_argument("rescale: no base Lyapunov function");
-  if (!std::isfinite(tau) || !(tau > 0.0)) throw std::invalid_argument("tau: must be positive and finite");
-  for (int i = 1; i <= base_->order(); ++i) inv_pow_[static_cast<std::size_t>(i)] = std::pow(tau, 1 - i);
+  scale_ = detail::StateRescaling(tau, base_->order());
 }
 
 double TimeRescaledLyapunov::value(State z) const noexcept {
   std::array<double, kMaxOrder> y{};
-  for (std::size_t i = 0; i < z.size(); ++i) y[i] = z[i] * inv_pow_[i + 1];  // z̄_i = τ^{1−i} z_i
+  scale_.apply(z, y.data());
   return base_->value(State(y.data(), z.size()));
 }
 
 void TimeRescaledLyapunov::gradient(State z, std::span<double> grad) const noexcept {
   std::array<double, kMaxOrder> y{};
-  for (std::size_t i = 0; i < z.size(); ++i) y[i] = z[i] * inv_pow_[i + 1];
+  scale_.apply(z, y.data());
   base_->gradient(State(y.data(), z.size()), grad);
-  for (std::size_t i = 0; i < z.size(); ++i) grad[i] *= inv_pow_[i + 1];
+  for (std::size_t i = 0; i < z.size(); ++i) grad[i] *= scale_.factor(i);  // chain rule through z̄_i
 }
 
 }  // namespace hosm

@@ -10,6 +10,25 @@
 
 namespace hosm {
 
+namespace detail {
+/// z̄_i = τ^{1−i} z_i with the factors τ^{1−i} precomputed: the state map the rescaled law and
+/// the rescaled Lyapunov function share.
+class StateRescaling {
+ public:
+  StateRescaling() = default;
+  /// Throws std::invalid_argument if τ is not finite or τ ≤ 0.
+  StateRescaling(double tau, int r);
+  void apply(State z, double* out) const noexcept {
+    for (std::size_t i = 0; i < z.size(); ++i) out[i] = z[i] * factor_[i + 1];
+  }
+  /// τ^{1−i} for the 0-based entry i (∂z̄_i/∂z_i).
+  [[nodiscard]] double factor(std::size_t i) const noexcept { return factor_[i + 1]; }
+
+ private:
+  std::array<double, kMaxOrder + 1> factor_{};
+};
+}  // namespace detail
+
 class TimeRescaledLaw final : public Law {
  public:
   /// Throws std::invalid_argument if τ is not finite or τ ≤ 0 (τ > 1 accelerates).
@@ -27,7 +46,7 @@ class TimeRescaledLaw final : public Law {
  private:
   std::shared_ptr<const Law> base_;
   double tau_;
-  std::array<double, kMaxOrder + 1> inv_pow_{};  // τ^{1−i}
+  detail::StateRescaling scale_;
   double tau_r_;
 };
 
@@ -41,8 +60,7 @@ class TimeRescaledLyapunov final : public Lyapunov {
 
  private:
   std::shared_ptr<const Lyapunov> base_;
-  double tau_;
-  std::array<double, kMaxOrder + 1> inv_pow_{};  // τ^{1−i}
+  detail::StateRescaling scale_;
 };
 
 }  // namespace hosm
