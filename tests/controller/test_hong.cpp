@@ -27,12 +27,18 @@ struct Case {
 };
 
 // r up to 12: orders 1..8 run unrolled instantiations of the stage loop, larger ones the
-// generic loop, and both must agree with the paper's recursion.
+// generic loop, and both must agree with the paper's recursion. κ is uniform in its range, or,
+// half of the time, one of the values people choose (−1/4, −1/6, −1/3, ...), whose exponents
+// take ChainPower's exact kinds (square roots, squares, linear terms).
 rc::Gen<Case> hong_case(bool nonpositive_kappa = false) {
   return rc::gen::mapcat(rc::gen::inRange(1, 13), [=](int r) {
+    const double lo = -1.0 / r, hi = nonpositive_kappa ? 0.0 : 1.0 / r;
+    std::vector<double> chosen;
+    for (double k : {-0.5, -1.0 / 3.0, -0.25, -1.0 / 6.0, -0.125, -1.0 / 12.0, 1.0 / 6.0, 0.25, 0.5})
+      if (k >= lo && k <= hi) chosen.push_back(k);
     return rc::gen::apply(
         [r](double k, std::vector<double> l, std::vector<double> z) { return Case{r, k, l, z}; },
-        uniform(-1.0 / r, nonpositive_kappa ? 0.0 : 1.0 / r), hosm::testing::gains(r), hosm::testing::state(r));
+        rc::gen::oneOf(uniform(lo, hi), rc::gen::elementOf(chosen)), hosm::testing::gains(r), hosm::testing::state(r));
   });
 }
 
@@ -251,7 +257,7 @@ TEST(HongLaw, LyapunovAccurateNearTheSlidingSurfaces) {
 // another c; and for Hong's law, where that shortcut always applies.
 RC_GTEST_PROP(HongModifiedLaw, FusedEvaluationMatches, ()) {
   const Case c = *hong_case(true);
-  const double cc = *rc::gen::element(1.0, 1.3);
+  const double cc = *rc::gen::element(1.0, 1.3, 1.5, 2.0);  // 1, 1.5, 2 make exact exponents too
   const HongModifiedLaw h(c.r, c.kappa, c.l, cc);
   double u = 0.0;
   const double V = h.value_with_control(c.z, &u);
@@ -337,39 +343,6 @@ RC_GTEST_PROP(NestedChain, ExactExponentsTakeTheLinearKind, ()) {
   for (int i = 3; i <= c.r; ++i) RC_ASSERT(hm.chain().pow_b[static_cast<std::size_t>(i)].kind == ChainPower::Kind::linear);
   RC_ASSERT(h.chain().pow_b[2].kind == ChainPower::Kind::linear);
   if (cc == 1.0) RC_ASSERT(hm.chain().pow_b[2].kind == ChainPower::Kind::linear);
-}
-
-// The exponents of the laws people choose (κ = −1/4, −1/6, −1/3 ... make square roots and
-// squares appear) still give the paper's recursion, for u and V, alone and fused.
-RC_GTEST_PROP(HongModifiedLaw, AgreesWithTheRecursionAtSpecialExponents, ()) {
-  const int r = *rc::gen::inRange(1, 9);
-  const double kappa = *rc::gen::element(-0.25, -1.0 / 6.0, -1.0 / 3.0, -0.5, -0.125, -1.0 / 12.0);
-  RC_PRE(kappa >= -1.0 / r);
-  const double cc = *rc::gen::element(1.0, 1.5, 2.0);
-  const auto l = *hosm::testing::gains(r);
-  const auto z = *hosm::testing::state(r);
-  const HongModifiedLaw h(r, kappa, l, cc);
-  double V_ref = 0;
-  const double u_ref = reference::hm(z, kappa, l, cc, &V_ref);
-  double u = 0.0;
-  const double V = h.value_with_control(z, &u);
-  RC_ASSERT(u == h.control(z));
-  RC_ASSERT(close(u, u_ref, 1e-9, 1e-200));
-  RC_ASSERT(close(V, V_ref, 1e-7, 1e-200));
-}
-
-RC_GTEST_PROP(HongLaw, AgreesWithTheRecursionAtSpecialExponents, ()) {
-  const int r = *rc::gen::inRange(1, 9);
-  const double kappa = *rc::gen::element(-0.25, -1.0 / 6.0, -1.0 / 3.0, -0.5, 0.25, 1.0 / 6.0, 0.5);
-  RC_PRE(std::fabs(kappa) <= 1.0 / r);
-  const auto l = *hosm::testing::gains(r);
-  const auto z = *hosm::testing::state(r);
-  const HongLaw h(r, kappa, l);
-  double u = 0.0;
-  const double V = h.value_with_control(z, &u);
-  RC_ASSERT(u == h.control(z));
-  RC_ASSERT(close(u, reference::hong(z, kappa, l), 1e-9, 1e-200));
-  RC_ASSERT(close(V, reference::hong_V(z, kappa, l), 1e-7, 1e-200));
 }
 
 // Near a sliding surface (z_2 = v_1 (1 + x), |x| < 0.1) W_2 = |v_1|^{n} g(x) with
