@@ -111,12 +111,14 @@ double theorem1(double V0, double C, double alpha) { return V0 <= 0.0 ? 0.0 : fi
 
 }  // namespace
 
-IntervalVerdict interval_check(const NestedLaw& law, const IntervalCheckOptions& opt) {
+IntervalVerdict interval_check(const NestedLaw& law, const IntervalCheckOptions& opt, std::span<const double> stage_weights) {
   ProofOptions po;
   po.max_boxes = opt.max_boxes;
   po.c_rel_tol = opt.c_rel_tol;
   const auto* h = dynamic_cast<const HongLaw*>(&law);
-  const ProofReport p = prove_decay(h ? exact_law(*h) : exact_law(dynamic_cast<const HongModifiedLaw&>(law)), po);
+  ExactNestedLaw exact = h ? exact_law(*h) : exact_law(dynamic_cast<const HongModifiedLaw&>(law));
+  exact.stage_weights.assign(stage_weights.begin(), stage_weights.end());
+  const ProofReport p = prove_decay(exact, po);
   IntervalVerdict v;
   v.verdict = to_string(p.verdict);
   v.C_lower = p.C_lower;

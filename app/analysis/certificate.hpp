@@ -74,6 +74,8 @@ struct IntervalVerdict {
   std::vector<double> counterexample;
   std::string message;
 };
-[[nodiscard]] IntervalVerdict interval_check(const NestedLaw& law, const IntervalCheckOptions& opt);
+/// stage_weights: the a_i of V_a (StageWeightedLyapunov); empty: the paper's V.
+[[nodiscard]] IntervalVerdict interval_check(const NestedLaw& law, const IntervalCheckOptions& opt,
+                                             std::span<const double> stage_weights = {});
 
 }  // namespace hosm::app

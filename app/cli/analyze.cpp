@@ -36,19 +36,25 @@ json jnum(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 struct Nested {
   std::unique_ptr<NestedLaw> n;
+  std::unique_ptr<StageWeightedLyapunov> sw;  // --stage-weights: V_a instead of the paper's V
   [[nodiscard]] const Law& law() const { return *n; }
-  [[nodiscard]] const Lyapunov& V() const { return *n; }
+  [[nodiscard]] const Lyapunov& V() const { return sw ? static_cast<const Lyapunov&>(*sw) : *n; }
+  [[nodiscard]] std::vector<double> stage_weights() const {
+    return sw ? std::vector<double>(sw->stage_weights().begin(), sw->stage_weights().end()) : std::vector<double>{};
+  }
   [[nodiscard]] const Weights& weights() const { return n->weights(); }
   [[nodiscard]] const NestedChain& chain() const { return n->chain(); }
   [[nodiscard]] double alpha() const { return n->decay_exponent(); }
   [[nodiscard]] HomogeneousPair pair() const { return {law(), V(), weights(), alpha()}; }
 };
 
-Nested make(LawKind kind, int r, double kappa, const std::vector<double>& l, double c) {
+Nested make(LawKind kind, int r, double kappa, const std::vector<double>& l, double c,
+            const std::vector<double>& stage_weights = {}) {
   Nested n;
   try {
     if (kind == LawKind::hong) n.n = std::make_unique<HongLaw>(r, kappa, l);
     else n.n = std::make_unique<HongModifiedLaw>(r, kappa, l, c);
+    if (!stage_weights.empty()) n.sw = std::make_unique<StageWeightedLyapunov>(*n.n, stage_weights);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--") + e.what());
   }
@@ -64,7 +70,7 @@ struct IntervalChoice {
 };
 
 // The interval check's verdict as JSON (and the C a bound may use: its lower bound when proved).
-json interval_json(const NestedLaw& law, const IntervalChoice& ic, bool smooth) {
+json interval_json(const NestedLaw& law, const IntervalChoice& ic, bool smooth, const std::vector<double>& stage_weights) {
   json j;
   const int r = law.order();
   if (!smooth) {
@@ -78,7 +84,7 @@ json interval_json(const NestedLaw& law, const IntervalChoice& ic, bool smooth) 
   } else {
     IntervalCheckOptions io;
     io.max_boxes = ic.boxes;
-    const IntervalVerdict v = interval_check(law, io);
+    const IntervalVerdict v = interval_check(law, io, stage_weights);
     j["verdict"] = v.verdict;
     j["boxes"] = v.boxes;
     j["message"] = v.message;
@@ -101,6 +107,8 @@ json analyse_nested(const Nested& n, const std::string& name, const LawSpec& spe
   j["alpha"] = n.alpha();
   j["degree_V"] = n.V().degree();
   j["degree_u"] = n.weights().control_degree();
+  // The Lyapunov function the certificate is for: the paper's V, or V_a with stage weights.
+  j["stage_weights"] = n.sw ? vec_json(n.stage_weights()) : json(nullptr);
   const auto smooth = smoothness_failure(n.chain());
   j["C1"] = !smooth.has_value();
   if (smooth) j["C1_failure"] = *smooth;
@@ -115,7 +123,7 @@ json analyse_nested(const Nested& n, const std::string& name, const LawSpec& spe
   j["sampled_claim"] = d.claim;
   j["resolved_at_local_maxima"] = d.resolved;  // the interval enclosure of V̇ at the local maxima is < 0
   j["vdot_upper_at_local_maxima"] = jnum(d.vdot_upper);
-  const json iv = interval_json(*n.n, ic, !smooth);
+  const json iv = interval_json(*n.n, ic, !smooth, n.stage_weights());
   j["interval_check"] = iv;
   // The C a bound may use: the interval check's rigorous lower bound where it proved V̇ < 0,
   // else the sampled C (an upper estimate of the true C: evidence, not proof).
@@ -174,6 +182,7 @@ void print_table(const json& j, std::ostream& os) {
 
 struct AnalyzeOptions {
   LawOptions law;
+  std::vector<double> stage_weights;
   std::vector<double> state;
   int samples = 20000;
   std::string out;
@@ -229,9 +238,22 @@ void add_analyze_command(CLI::App& app) {
                   "an actuator limit U: report whether |u| <= U along every trajectory from {V <= V(z0)} (z0 from --state), "
                   "and the largest tau that keeps it")
       ->check(positive_number());
+  cmd->add_option("--stage-weights", o->stage_weights,
+                  "hong, hm: certify with V_a = sum a_i W_i^delta_i instead of the paper's V (a_1..a_r > 0; the law is unchanged)");
   add_interval_options(*cmd, o->interval, "r <= 3");
   cmd->callback([o] {
     const LawSpec spec = to_spec(o->law);
+    if (!o->stage_weights.empty()) {
+      if (spec.kind != LawKind::hong && spec.kind != LawKind::hm)
+        throw UsageError("--stage-weights: only for --law hong or hm (the Lyapunov function of the nested laws)");
+      if (static_cast<int>(o->stage_weights.size()) != spec.r)
+        throw UsageError("--stage-weights: expected " + std::to_string(spec.r) + " values for --r " + std::to_string(spec.r) +
+                         ", got " + std::to_string(o->stage_weights.size()));
+      for (double a : o->stage_weights)
+        if (!(a > 0.0) || !std::isfinite(a)) throw UsageError("--stage-weights: every a_i must be positive and finite");
+      if (o->input_limit)  // its region {V <= V(z0)} is invariant for the V that is certified, the paper's
+        throw UsageError("--input-limit: not with --stage-weights (the region it bounds is a level set of the paper's V)");
+    }
     if (!o->out.empty()) check_writable_file(o->out, "--out");
     const int r = spec.r;
     std::vector<double> z0 = o->state;
@@ -253,7 +275,7 @@ void add_analyze_command(CLI::App& app) {
     json bounds = json::object();
     const State zs(z0.data(), z0.size());
     if (spec.kind == LawKind::hong || spec.kind == LawKind::hm) {
-      const Nested n = make(spec.kind, r, spec.kappa, spec.gains, spec.c);
+      const Nested n = make(spec.kind, r, spec.kappa, spec.gains, spec.c, o->stage_weights);
       json part = analyse_nested(n, name_of(spec.kind), spec, lo, o->interval);
       const double C = part["C_for_bounds"].is_null() ? NAN : part["C_for_bounds"].get<double>();
       const double a = n.alpha(), V0 = n.V().value(zs);
@@ -348,7 +370,7 @@ void add_tune_command(CLI::App& app) {
     double c = 1.0, l1 = 1.0;
     std::optional<double> margin, l_max, start_margin;
     std::optional<int> samples;
-    int max_evaluations = 60, kappa_steps = 0;
+    int max_evaluations = 60, kappa_steps = 0, weight_decades = 12;
     double time_budget = 0.0;
     bool quiet = false;
     IntervalChoice interval{"auto", 4, 2'000'000};
@@ -364,14 +386,17 @@ void add_tune_command(CLI::App& app) {
               "{V = 1} subject to C >= --margin, by a continuation in kappa from the exact linear design at kappa = 0; "
               "at r >= 4 it needs far smaller gains than --method induction, the stage-by-stage search of Theorem 3's "
               "proof, which there fails or needs l_r beyond 1e5");
-  cmd->add_option("--method", o->method, "joint or induction")->check(CLI::IsMember({"joint", "induction"}))->capture_default_str();
+  cmd->add_option("--method", o->method, "joint, induction, or weighted (the induction with a weight per stage in V, "
+                                         "one kappa; reaches r = 5, 6 at kappa = -1/(r+1))")
+      ->check(CLI::IsMember({"joint", "induction", "weighted"}))
+      ->capture_default_str();
   cmd->add_option("--law", o->kind, "hong or hm")->check(CLI::IsMember({"hong", "hm"}))->capture_default_str();
   cmd->add_option("--r", o->r, "order")->required()->check(CLI::Range(1, kMaxOrder));
   cmd->add_option("--kappa", o->kappas, "one or more kappa (comma separated, fractions allowed); the gains must "
                                         "pass for all")->required()->delimiter(',');
   cmd->add_option("--c", o->c, "c of the modified law (the joint method needs c = 1)")->capture_default_str();
-  cmd->add_option("--margin", o->margin, "joint: the least C on the search sample (default 0.2); induction: "
-                                         "l_i = margin x the least passing l_i (default 1.5)");
+  cmd->add_option("--margin", o->margin, "joint: the least C on the search sample (default 0.2); weighted: the same at "
+                                         "every order (default 0.05); induction: l_i = margin x the least passing l_i (default 1.5)");
   cmd->add_option("--start-margin", o->start_margin, "joint: the C of the exact kappa = 0 design the continuation "
                                                      "starts from (default: --margin; above it leaves room for the first steps)")
       ->check(CLI::Range(1e-6, 1e6));
@@ -387,6 +412,8 @@ void add_tune_command(CLI::App& app) {
       ->check(CLI::Range(0, 1000))->capture_default_str();
   cmd->add_option("--time-budget", o->time_budget, "joint: stop after this many seconds with what was found (0: none)")
       ->check(CLI::Range(0.0, 1e7))->capture_default_str();
+  cmd->add_option("--weight-decades", o->weight_decades, "weighted: trial weights a_i = a_(i-1) 10^-k, k = 0..this")
+      ->check(CLI::Range(0, 100))->capture_default_str();
   cmd->add_flag("--quiet", o->quiet, "no progress on stderr");
   add_interval_options(*cmd, o->interval, "r <= 4, within the box budget");
   cmd->add_option("--out", o->out, "write the gains as a YAML law snippet usable in a scenario");
@@ -401,7 +428,8 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--P", o->P, "Theorem 4's P for --input-limit")->check(CLI::Range(1.0, 1e6))->capture_default_str();
   cmd->add_option("--Q", o->Q, "Theorem 4's Q for --input-limit")->check(CLI::Range(1.0, 1e6))->capture_default_str();
   cmd->callback([o, cmd] {
-    const bool joint = o->method == "joint";
+    const bool weighted = o->method == "weighted";
+    const bool joint = o->method == "joint" || weighted;  // both take a C margin and kappa <= 0
     const NestedKind nk = o->kind == "hong" ? NestedKind::hong : NestedKind::modified;
     if (!o->input_limit)
       for (const char* k : {"--state", "--gamma-m", "--phibar", "--P", "--Q"})
@@ -418,14 +446,26 @@ void add_tune_command(CLI::App& app) {
     std::vector<double> kappas;
     for (const auto& k : o->kappas) kappas.push_back(parse_option_number(k, "--kappa"));
     for (double k : kappas) (void)make(kind, o->r, k, std::vector<double>(static_cast<std::size_t>(o->r), 1.0), o->c);
-    const double margin = o->margin.value_or(joint ? 0.2 : 1.5);
+    const double margin = o->margin.value_or(weighted ? 0.05 : joint ? 0.2 : 1.5);
     if (joint && !(margin > 0.0 && margin < 1e6)) throw UsageError("--margin: the joint method needs a C margin in (0, 1e6)");
     if (!joint && !(margin >= 1.0 && margin <= 1e6)) throw UsageError("--margin: the induction needs a factor in [1, 1e6]");
     const double l_max = o->l_max.value_or(joint ? 1e12 : 1e6);
     if (!(l_max > 1.0 && l_max <= 1e15)) throw UsageError("--l-max: must be in (1, 1e15]");
     if (!(l_max > o->l1)) throw UsageError("--l-max: must exceed --l1");
-    if (!joint && o->start_margin) throw UsageError("--start-margin: only the joint method starts from a kappa = 0 design");
-    if (joint) {
+    if ((!joint || weighted) && o->start_margin)
+      throw UsageError("--start-margin: only the joint method starts from a kappa = 0 design");
+    if (weighted) {
+      if (kappas.size() != 1) throw UsageError("--kappa: the weighted method takes one kappa");
+      if (!(kappas[0] < 0.0)) throw UsageError("--kappa: the weighted method needs kappa < 0");
+      if (o->r < 2) throw UsageError("--r: the weighted method needs r >= 2");
+      for (const char* k : {"--max-evaluations", "--kappa-steps"})
+        if (cmd->count(k) > 0) throw UsageError(std::string(k) + ": only for the joint method");
+      if (o->input_limit)  // its region {V <= V(z0)} is a level set of the paper's V, which is not the one certified
+        throw UsageError("--input-limit: not with --method weighted (the certificate is for V_a, not the paper's V)");
+    } else {
+      if (cmd->count("--weight-decades") > 0) throw UsageError("--weight-decades: only for the weighted method");
+    }
+    if (joint && !weighted) {
       for (double k : kappas)
         if (k > 0.0) throw UsageError("--kappa: the joint method needs kappa <= 0 (Hong's V is not C1 for kappa > 0)");
       if (kind == LawKind::hm && o->c != 1.0)
@@ -435,19 +475,51 @@ void add_tune_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     json rep;
     rep["method"] = o->method;
-    rep["method_note"] = joint ? "joint: all gains at once (continuation in kappa from the exact kappa = 0 design; "
+    rep["method_note"] = weighted ? "weighted: stage by stage with a weight a_i per stage in V_a = sum a_i W_i^delta_i "
+                                    "(least l_i over trial weights with the sampled C >= margin at every order, then the "
+                                    "weights polished for the largest C); the law is the paper's, only its certificate uses V_a"
+                         : joint ? "joint: all gains at once (continuation in kappa from the exact kappa = 0 design; "
                                  "least peak |u| on {V = 1} subject to the sampled C >= margin)"
                                : "induction: stage by stage, the least passing l_i times the margin (Theorem 3's proof)";
     rep["law"] = o->kind;
     rep["r"] = o->r;
     rep["kappas"] = vec_json(kappas);
     rep["margin"] = margin;
-    if (joint) rep["start_margin"] = o->start_margin.value_or(margin);
-    std::vector<double> gains;
+    if (joint && !weighted) rep["start_margin"] = o->start_margin.value_or(margin);
+    std::vector<double> gains, stage_weights;
     bool ok = false;
     std::string message;
     long samples = 0;
-    if (joint) {
+    if (weighted) {
+      WeightedTuneOptions wo;
+      wo.kind = nk;
+      wo.kappa = kappas[0];
+      wo.c = o->c;
+      wo.l1 = o->l1;
+      wo.min_decay = margin;
+      wo.gain_max = l_max;
+      if (o->samples) wo.search.samples = *o->samples;
+      wo.time_budget = o->time_budget;
+      wo.max_weight_decades = o->weight_decades;
+      if (!o->quiet) wo.progress = [](const std::string& line) { std::cerr << line << "\n" << std::flush; };
+      WeightedTuneResult wr;
+      try {
+        wr = weighted_tune(o->r, wo);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--") + e.what());
+      }
+      gains = wr.gains;
+      stage_weights = wr.stage_weights;
+      ok = wr.ok;
+      message = wr.message;
+      samples = wr.samples;
+      rep["checks"] = wr.checks;
+      rep["C_search"] = jnum(wr.C_search);
+      json st = json::array();
+      for (const WeightedStage& w : wr.stages)
+        st.push_back({{"order", w.order}, {"gains", vec_json(w.gains)}, {"stage_weights", vec_json(w.stage_weights)}, {"C", jnum(w.C)}});
+      rep["stages"] = st;
+    } else if (joint) {
       JointTuneOptions jo;
       jo.kind = nk;
       jo.kappas = kappas;
@@ -502,23 +574,27 @@ void add_tune_command(CLI::App& app) {
     rep["message"] = message;
     rep["gains"] = vec_json(gains);
     rep["l_r"] = gains.size() == static_cast<std::size_t>(o->r) ? jnum(gains.back()) : json(nullptr);
+    // The Lyapunov function the certificate is for: null = the paper's V.
+    rep["stage_weights"] = stage_weights.empty() ? json(nullptr) : vec_json(stage_weights);
+    if (gains.size() != static_cast<std::size_t>(o->r)) stage_weights.clear();
     rep["per_kappa"] = json::array();
     double peak = 0.0;
     if (gains.size() == static_cast<std::size_t>(o->r)) {
       // The same yardstick for both methods: check_decay with its defaults, and the interval check.
       LevelSetOptions lo;
       for (double k : kappas) {
-        const Nested n = make(kind, o->r, k, gains, o->c);
+        const Nested n = make(kind, o->r, k, gains, o->c, stage_weights);
         const DecayReport d = check_decay(n.pair(), lo);
         samples += d.evaluations;
-        peak = std::max(peak, max_abs_control_on_level(n.pair(), lo));
+        // The peak on the paper's {V = 1} for every method (a property of the law, comparable across rows).
+        peak = std::max(peak, max_abs_control_on_level({n.law(), *n.n, n.weights(), n.alpha()}, lo));
         json e{{"kappa", k}, {"C_sampled", jnum(d.C)}, {"decreasing", d.decreasing}, {"alpha", n.alpha()},
                {"resolved_at_local_maxima", d.resolved}, {"vdot_upper_at_local_maxima", jnum(d.vdot_upper)},
                {"sampled_points", d.evaluations}, {"sampled_claim", d.claim}};
         const auto smooth = smoothness_failure(n.chain());
         e["C1"] = !smooth.has_value();
         if (!o->quiet && o->interval.runs(o->r) && !smooth) std::cerr << "interval check at kappa = " << k << "...\n" << std::flush;
-        const json iv = interval_json(*n.n, o->interval, !smooth);
+        const json iv = interval_json(*n.n, o->interval, !smooth, n.stage_weights());
         e["interval_check"] = iv;
         const bool proved = iv["verdict"] == "proved";
         const double C = proved ? iv["C_lower"].get<double>() : d.C;
@@ -567,6 +643,11 @@ void add_tune_command(CLI::App& app) {
         for (std::size_t i = 0; i < gains.size(); ++i) os << (i ? ", " : "") << num_exact(gains[i]);
         os << "]\n";
         if (o->kind == "hm") os << "c: " << o->c << "\n";
+        if (!stage_weights.empty()) {
+          os << "# certified with V_a = sum a_i W_i^delta_i, stage weights a = [";
+          for (std::size_t i = 0; i < stage_weights.size(); ++i) os << (i ? ", " : "") << num_exact(stage_weights[i]);
+          os << "] (hosm analyze --stage-weights checks it; the law does not use them)\n";
+        }
       });
     }
     std::cout << rep.dump(2) << "\n";

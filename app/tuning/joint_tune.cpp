@@ -354,4 +354,138 @@ JointTuneResult joint_tune(int r, const JointTuneOptions& opt) {
   return res;
 }
 
+WeightedTuneResult weighted_tune(int r, const WeightedTuneOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  if (r < 2 || r > kMaxOrder) throw std::invalid_argument("r: the weighted induction needs an order in [2, 16]");
+  if (!(opt.kappa < 0.0)) throw std::invalid_argument("kappa: the weighted induction needs kappa < 0");
+  (void)make_law(opt.kind, r, opt.kappa, opt.c, Vec(ix(r), 1.0));  // validates κ and c
+  if (!(opt.l1 > 0.0) || !std::isfinite(opt.l1)) throw std::invalid_argument("l1: must be positive and finite");
+  if (!(opt.min_decay > 0.0) || !std::isfinite(opt.min_decay)) throw std::invalid_argument("min_decay: must be positive");
+  if (!(opt.gain_max > opt.l1) || !std::isfinite(opt.gain_max)) throw std::invalid_argument("gain_max: must exceed l1");
+  WeightedTuneResult res;
+  LevelSetOptions search = opt.search;
+  auto over_budget = [&] { return opt.time_budget > 0.0 && elapsed() > opt.time_budget; };
+  // The sampled C of the order-i chain (gains l, weights a: both of size i), −inf when unresolved.
+  auto measure = [&](const Vec& l, const Vec& a, const LevelSetOptions& lo, DecayReport* rep = nullptr) {
+    throw_if_interrupted();
+    const int i = static_cast<int>(l.size());
+    const auto law = make_law(opt.kind, i, opt.kappa, opt.c, l);
+    const StageWeightedLyapunov V(*law, a);
+    DecayReport d = check_decay({*law, V, law->weights(), law->decay_exponent()}, lo);
+    res.samples += d.evaluations;
+    ++res.checks;
+    const double C = std::isfinite(d.C) && d.resolved ? d.C : -kInf;
+    if (rep) *rep = std::move(d);
+    return C;
+  };
+  Vec l{opt.l1}, a{1.0};
+  double C_prev = kInf;
+  auto report = [&](int i, double C) {
+    res.stages.push_back({i, l, a, C});
+    if (opt.progress) {
+      std::ostringstream s;
+      s << "weighted r=" << r << ": order " << i << ": l = " << gains_text(l) << ", a = " << gains_text(a) << ", C = " << C
+        << " (" << std::fixed << std::setprecision(1) << elapsed() << " s)";
+      opt.progress(s.str());
+    }
+  };
+  // Appends stage i to (l, a): the least l_i over the trial weights; false if none passes.
+  auto append = [&](int i) {
+    const double lo = std::log(std::max(opt.l1, l.back())), hi = std::log(opt.gain_max);
+    double best_y = kInf, best_a = 0.0;
+    for (int k = 0; k <= (i == 2 ? 0 : opt.max_weight_decades); ++k) {
+      if (over_budget()) break;
+      const double ai = a.back() * std::pow(10.0, -k);
+      Vec lt = l, at = a;
+      lt.push_back(0.0);
+      at.push_back(ai);
+      auto ok = [&](double y) {
+        lt.back() = std::exp(y);
+        return measure(lt, at, search) >= opt.min_decay;
+      };
+      const double y = least_passing(ok, lo, hi, std::isfinite(best_y) ? best_y : lo + 1.0, 0.05);
+      if (y < best_y - 1e-9) {
+        best_y = y;
+        best_a = ai;
+      }
+    }
+    if (!std::isfinite(best_y)) return false;
+    l.push_back(std::exp(best_y));
+    a.push_back(best_a);
+    return true;
+  };
+  // Raises the order-i chain's C by moving log a_2..a_i (gains fixed).
+  auto polish = [&] {
+    if (a.size() < 2 || opt.polish_evaluations <= 0 || over_budget()) return measure(l, a, search);
+    Vec x;
+    for (std::size_t j = 1; j < a.size(); ++j) x.push_back(std::log(a[j]));
+    double best = measure(l, a, search);
+    Vec best_a = a;
+    auto f = [&](const Vec& xv) {
+      if (over_budget()) throw nlopt::forced_stop();
+      Vec at = a;
+      for (std::size_t j = 1; j < at.size(); ++j) at[j] = std::exp(xv[j - 1]);
+      const double C = measure(l, at, search);
+      if (C > best) {
+        best = C;
+        best_a = at;
+      }
+      return std::isfinite(C) ? -C : 1e300;
+    };
+    subplex(x, std::log(1e-300), std::log(1e300), opt.polish_evaluations, 1.0, f);
+    a = best_a;
+    return best;
+  };
+  std::string stop;
+  for (int i = 2; i <= r; ++i) {
+    if (over_budget()) {
+      stop = "time budget spent at order " + std::to_string(i);
+      break;
+    }
+    if (!append(i)) {
+      std::ostringstream s;
+      s << "order " << i << ": no l_" << i << " <= " << opt.gain_max << " gives C >= " << opt.min_decay
+        << " for any trial weight (the order-" << i - 1 << " chain has C = " << C_prev << ")";
+      stop = s.str();
+      break;
+    }
+    C_prev = polish();
+    report(i, C_prev);
+  }
+  res.gains = l;
+  res.stage_weights = a;
+  const bool reached = stop.empty() && static_cast<int>(l.size()) == r;
+  if (reached) {
+    for (int round = 0; round < opt.max_rounds; ++round) {
+      DecayReport d;
+      res.C_search = measure(l, a, search);
+      res.C_recheck = measure(l, a, opt.recheck, &d);
+      res.claim = d.claim;
+      if (d.decreasing && res.C_recheck > 0.0) {
+        res.ok = true;
+        break;
+      }
+      if (round + 1 == opt.max_rounds || over_budget()) break;
+      // Cutting planes: the re-check's worst points join the search sample; redo the last stage.
+      for (std::size_t j = 0; j < d.local_maxima.size() && j < 3; ++j) search.extra_directions.push_back(d.local_maxima[j]);
+      l.pop_back();
+      a.pop_back();
+      if (!append(r)) {
+        stop = "order " + std::to_string(r) + ": no gains pass after the re-check's worst points joined the sample";
+        break;
+      }
+      (void)polish();
+      res.gains = l;
+      res.stage_weights = a;
+      report(r, measure(l, a, search));
+    }
+  }
+  res.seconds = elapsed();
+  if (res.ok) res.message = "ok";
+  else if (!stop.empty()) res.message = stop;
+  else res.message = "the gains fail the dense re-check (dV/dt >= 0 found, or not resolved in doubles)";
+  return res;
+}
+
 }  // namespace hosm::app

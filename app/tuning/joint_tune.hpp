@@ -96,4 +96,52 @@ struct JointTuneResult {
 /// modified law, bad bounds).
 [[nodiscard]] JointTuneResult joint_tune(int r, const JointTuneOptions& opt);
 
+/// The stage-weighted induction (`hosm tune --method weighted`): Theorem 3's induction with a
+/// weight a_i per stage in the Lyapunov function, V_a = Σ a_i W_i^{δ_i} (StageWeightedLyapunov),
+/// at one κ. Stage i is appended to the certified (i−1)-chain: for each trial weight
+/// a_i = a_{i−1}·10^{−k} (k = 0..max_weight_decades) the least l_i with sampled C_i ≥ min_decay
+/// is found by bisection (V̇_a is affine and non-increasing in l_i, V_a does not depend on it); the
+/// smallest such l_i is kept, then a_2..a_i are polished (Subplex on log a, for the largest C_i).
+/// On the surface w_i = 0 the i-chain's V̇_a/V_a^α equals the (i−1)-chain's, so C_i ≤ C_{i−1}: the
+/// polish keeps headroom for the stages still to come. Why: with every a_i = 1 the gains that
+/// certify κ = −1/(r+1) at r = 5, 6 are beyond what binary64 resolves (README); a small a_i lets
+/// l_i stay moderate (measured: r = 4, modified law, κ = −1/6: l_4 = 40 passes with weights, not
+/// with unit weights below l_4 ≈ 160).
+struct WeightedTuneOptions {
+  NestedKind kind = NestedKind::hong;
+  double kappa = 0.0;      // the target κ (< 0)
+  double c = 1.0;          // the modified law's c
+  double l1 = 1.0;         // l_1 (fixed: the time scale)
+  double min_decay = 0.05; // C_i ≥ min_decay at every stage i ≥ 2 (search sample)
+  double gain_max = 1e12;
+  int max_weight_decades = 12;   // trial weights a_i = a_{i−1} 10^{−k}, k = 0..this
+  int polish_evaluations = 60;   // Subplex evaluations of the weight polish per stage
+  int max_rounds = 3;            // dense re-check rounds (cutting planes) at the last stage
+  LevelSetOptions search{1500, 2, 60, 200};
+  LevelSetOptions recheck{};
+  double time_budget = 0.0;      // seconds; 0: none
+  std::function<void(const std::string&)> progress;
+};
+
+struct WeightedStage {
+  int order = 0;
+  std::vector<double> gains, stage_weights;
+  double C = 0.0;  // sampled C of the order-i chain (search sample)
+};
+
+struct WeightedTuneResult {
+  bool ok = false;                     // every stage passed and the dense re-check passes
+  std::vector<double> gains, stage_weights;
+  double C_search = 0.0, C_recheck = 0.0;
+  std::string claim;                   // the dense re-check's words
+  std::vector<WeightedStage> stages;
+  long samples = 0;
+  long checks = 0;
+  double seconds = 0.0;
+  std::string message;
+};
+
+/// Deterministic for given options. Throws std::invalid_argument on unusable options.
+[[nodiscard]] WeightedTuneResult weighted_tune(int r, const WeightedTuneOptions& opt);
+
 }  // namespace hosm::app

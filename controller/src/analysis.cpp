@@ -321,11 +321,18 @@ DecayReport check_decay(const HomogeneousPair& pair, const LevelSetOptions& opt)
   // V̇ = −0.15 lies in an enclosure [−0.80, 0.49]), and a sampled "V̇ < 0" there means nothing.
   // For the nested laws the interval arithmetic of rigorous.hpp encloses V̇ at each point.
   const void* v_object = dynamic_cast<const void*>(&pair.V);  // the most derived object (V may be a base of the law)
-  if (const auto* h = dynamic_cast<const HongLaw*>(&pair.law); h != nullptr && v_object == dynamic_cast<const void*>(h)) {
-    enclose_maxima(exact_law_or_null(*h), rep);
+  const auto* sw = dynamic_cast<const StageWeightedLyapunov*>(&pair.V);
+  // The nested law whose own V (or a stage-weighted V of it) is paired with it, if any.
+  const void* of_law = sw != nullptr ? dynamic_cast<const void*>(&sw->law()) : v_object;
+  auto with_weights = [&](std::optional<ExactNestedLaw> e) {
+    if (e && sw != nullptr) e->stage_weights.assign(sw->stage_weights().begin(), sw->stage_weights().end());
+    return e;
+  };
+  if (const auto* h = dynamic_cast<const HongLaw*>(&pair.law); h != nullptr && of_law == dynamic_cast<const void*>(h)) {
+    enclose_maxima(with_weights(exact_law_or_null(*h)), rep);
   } else if (const auto* m = dynamic_cast<const HongModifiedLaw*>(&pair.law);
-             m != nullptr && v_object == dynamic_cast<const void*>(m)) {
-    enclose_maxima(exact_law_or_null(*m), rep);
+             m != nullptr && of_law == dynamic_cast<const void*>(m)) {
+    enclose_maxima(with_weights(exact_law_or_null(*m)), rep);
   }
   rep.decreasing = std::isfinite(s.best) && s.best < 0.0 && rep.resolved;
   rep.claim = sampled_claim(rep, r);

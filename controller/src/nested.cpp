@@ -17,6 +17,8 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 
 #include "hosm/detail/numeric.hpp"
 #include "hosm/hong.hpp"
@@ -502,7 +504,45 @@ double NestedChain::evaluate(State z, double* u, double stop_above) const noexce
 }
 #undef HOSM_BY_ORDER
 
-void NestedChain::gradient(State z, std::span<double> grad) const noexcept {
+double NestedChain::lyapunov_weighted(State zs, std::span<const double> a) const noexcept {
+  // ρ = max_i |z_i|^{1/p_i}; V_a(z) = ρ^{deg V} V_a(ζ_{1/ρ} z) (each term has degree deg V).
+  std::array<double, kMaxOrder> y{};
+  double logrho = -INFINITY;
+  for (int i = 1; i <= r; ++i) {
+    const double zi = zs[ix(i - 1)];
+    if (zi != 0.0) logrho = std::max(logrho, std::log2(std::fabs(zi)) / weights.p(i));
+  }
+  if (logrho == -INFINITY) return 0.0;
+  for (int i = 1; i <= r; ++i) y[ix(i - 1)] = zs[ix(i - 1)] * std::exp2(-logrho * weights.p(i));
+  double V = 0.0, vprev = 0.0;
+  for (int i = 1; i <= r; ++i) {
+    const double zi = y[ix(i - 1)], mi = m[ix(i)];
+    const double Wi = stage_W(zi, vprev, inv_n[ix(i)], w_coef[ix(i)].data(), w_fixed[ix(i)], std::fabs(sig(zi, mi)),
+                              std::fabs(sig(vprev, mi)));
+    const double di = delta[ix(i)];
+    V += a[ix(i - 1)] * (di == 1.0 || Wi == 0.0 ? Wi : std::pow(Wi, di));
+    vprev = -l[ix(i)] * sig(sig(zi, mi) - sig(vprev, mi), q[ix(i)]);
+  }
+  return std::exp2(std::log2(V) + degree_v * logrho);
+}
+
+StageWeightedLyapunov::StageWeightedLyapunov(const NestedLaw& law, std::span<const double> a) : law_(law) {
+  if (static_cast<int>(a.size()) != law.order())
+    throw std::invalid_argument("stage_weights: expected " + std::to_string(law.order()) + " values");
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!(a[i] > 0.0) || !std::isfinite(a[i]))
+      throw std::invalid_argument("stage_weights: every a_i must be positive and finite");
+    a_[i] = a[i];
+  }
+}
+
+double StageWeightedLyapunov::value(State z) const noexcept { return law_.chain().lyapunov_weighted(z, stage_weights()); }
+
+void StageWeightedLyapunov::gradient(State z, std::span<double> g) const noexcept {
+  law_.chain().gradient(z, g, stage_weights());
+}
+
+void NestedChain::gradient(State z, std::span<double> grad, std::span<const double> a) const noexcept {
   // Forward pass: w_i, v_i, W_i and d_i = ∂(W_i^{δ_i})/∂W_i.
   std::array<double, kMaxOrder + 1> w{}, v{}, d{};
   double vprev = 0.0;
@@ -515,6 +555,7 @@ void NestedChain::gradient(State z, std::span<double> grad) const noexcept {
                 std::fabs(sig(vprev, mi)));
     const double di = delta[ix(i)];
     d[ix(i)] = di == 1.0 ? 1.0 : (Wi == 0.0 ? (di > 1.0 ? 0.0 : INFINITY) : di * std::pow(Wi, di - 1.0));
+    if (!a.empty()) d[ix(i)] *= a[ix(i - 1)];  // ∂V_a/∂W_i = a_i δ_i W_i^{δ_i − 1}
     vprev = v[ix(i)];
   }
   // |x|^e with the conventions 0^0 = 1, 0^{e<0} = inf.

@@ -73,6 +73,10 @@ IntervalChain::IntervalChain(const ExactNestedLaw& law) : r_(law.r) {
     throw std::invalid_argument("gains: expected " + std::to_string(r) + " values");
   for (double l : law.gains)
     if (!(l > 0.0) || !std::isfinite(l)) throw std::invalid_argument("gains: every l_i must be positive and finite");
+  if (!law.stage_weights.empty() && static_cast<int>(law.stage_weights.size()) != r)
+    throw std::invalid_argument("stage_weights: expected " + std::to_string(r) + " values");
+  for (double a : law.stage_weights)
+    if (!(a > 0.0) || !std::isfinite(a)) throw std::invalid_argument("stage_weights: every a_i must be positive and finite");
   const Rational k = law.kappa, one = rat(1), zero = rat(0);
   const Rational lo = rat(-1, r), hi = law.kind == NestedKind::hong ? rat(1, r) : zero;
   if (k < lo || hi < k) throw std::invalid_argument("kappa: " + k.text() + " is outside the law's range");
@@ -112,6 +116,10 @@ IntervalChain::IntervalChain(const ExactNestedLaw& law) : r_(law.r) {
     s.dm1 = Exponent::of(d[ix(i)] - one);
     s.delta_one = d[ix(i)] == one;
     s.l = Interval(law.gains[ix(i - 1)]);
+    if (!law.stage_weights.empty() && law.stage_weights[ix(i - 1)] != 1.0) {
+      s.a = Interval(law.stage_weights[ix(i - 1)]);
+      s.a_one = false;
+    }
     s.m_val = Interval::of(m[ix(i)]);
     s.delta_val = Interval::of(d[ix(i)]);
     s.inv_mp1 = Interval::of(one / (m[ix(i)] + one));
@@ -175,7 +183,9 @@ void IntervalChain::forward(std::span<const Interval> Z, Forward& f) const noexc
   for (int i = 2; i <= r; ++i) f.W[ix(i)] = stage_W(i, Z[ix(i - 1)], f.v[ix(i - 1)]);
   for (int i = 1; i <= r; ++i) {
     const Stage& s = st_[ix(i)];
-    f.D[ix(i)] = s.delta_one ? Interval(1.0) : s.delta_val * pow(f.W[ix(i)], s.dm1);
+    // D_i = ∂V_a/∂W_i = a_i δ_i W_i^{δ_i − 1}: the stage weight enters V̇ only through D_i.
+    const Interval d = s.delta_one ? Interval(1.0) : s.delta_val * pow(f.W[ix(i)], s.dm1);
+    f.D[ix(i)] = s.a_one ? d : s.a * d;
   }
 }
 
@@ -211,7 +221,11 @@ IntervalChain::Enclosure IntervalChain::enclose(std::span<const Interval> box) c
   for (int j = 1; j < r_; ++j) vd = vd + g[ix(j - 1)] * box[ix(j)];
   e.vdot = vd;
   Interval V = 0.0;
-  for (int i = 1; i <= r_; ++i) V = V + (st_[ix(i)].delta_one ? f.W[ix(i)] : pow(f.W[ix(i)], st_[ix(i)].delta));
+  for (int i = 1; i <= r_; ++i) {
+    const Stage& s = st_[ix(i)];
+    const Interval term = s.delta_one ? f.W[ix(i)] : pow(f.W[ix(i)], s.delta);
+    V = V + (s.a_one ? term : s.a * term);
+  }
   e.V = V;
   return e;
 }

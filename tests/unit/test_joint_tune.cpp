@@ -145,3 +145,39 @@ TEST(JointTune, RejectsUnusableOptions) {
   o.start_decay = -1.0;
   throws_naming(o, 3, "start_decay");
 }
+
+// Property: the stage-weighted induction certifies the modified law at r = 4, κ = −1/5 with an
+// l_4 far below the joint method's (2656 in the README table) and the induction's (1.9e5): the
+// dense re-check with V_a passes, an independent check with other sample counts agrees, and
+// every order met the margin on the way.
+TEST(WeightedTune, CertifiesOrderFourWithASmallLastGain) {
+  WeightedTuneOptions o;
+  o.kind = NestedKind::modified;
+  o.kappa = -0.2;
+  const WeightedTuneResult w = weighted_tune(4, o);
+  ASSERT_TRUE(w.ok) << w.message;
+  ASSERT_EQ(w.gains.size(), 4u);
+  ASSERT_EQ(w.stage_weights.size(), 4u);
+  EXPECT_LT(w.gains.back(), 1000.0);
+  EXPECT_GE(w.C_search, o.min_decay);
+  for (const WeightedStage& s : w.stages) EXPECT_GE(s.C, o.min_decay) << "order " << s.order;
+  const HongModifiedLaw law(4, -0.2, w.gains, 1.0);
+  const StageWeightedLyapunov V(law, w.stage_weights);
+  const DecayReport d = check_decay({law, V, law.weights(), law.decay_exponent()}, {30000, 10, 400, 6000});
+  EXPECT_TRUE(d.decreasing) << d.claim;
+  EXPECT_GT(d.C, 0.0);
+}
+
+TEST(WeightedTune, RejectsUnusableOptions) {
+  WeightedTuneOptions o;
+  o.kappa = 0.0;
+  EXPECT_THROW((void)weighted_tune(3, o), std::invalid_argument);  // κ < 0 needed
+  o.kappa = -0.25;
+  EXPECT_THROW((void)weighted_tune(1, o), std::invalid_argument);  // r ≥ 2
+  o.min_decay = 0.0;
+  EXPECT_THROW((void)weighted_tune(3, o), std::invalid_argument);
+  o.min_decay = 0.05;
+  o.kind = NestedKind::modified;
+  o.kappa = 0.1;
+  EXPECT_THROW((void)weighted_tune(3, o), std::invalid_argument);
+}

@@ -87,7 +87,12 @@ struct NestedChain {
   /// early (returning a lower bound of V, *u unset) once the partial sum exceeds stop_above.
   [[nodiscard]] double evaluate(State z, double* u, double stop_above = INFINITY) const noexcept;
   /// ∇V(z) by a reverse pass through the stages (exact derivatives; ±inf where V is not C¹).
-  void gradient(State z, std::span<double> grad) const noexcept;
+  /// With stage weights a (size r, see StageWeightedLyapunov), ∇V_a instead; empty: the paper's V.
+  void gradient(State z, std::span<double> grad, std::span<const double> a = {}) const noexcept;
+  /// V_a(z) = Σ a_i W_i^{δ_i} (StageWeightedLyapunov). Evaluated at the normalised point
+  /// ζ_{1/ρ} z, ρ = max_i |z_i|^{1/p_i}, and scaled back by ρ^{deg V}: finite for moderate gains at
+  /// every finite z. Not on the hot path (it is the analysis's certificate, not the law's V).
+  [[nodiscard]] double lyapunov_weighted(State z, std::span<const double> a) const noexcept;
   /// V(z), and u into *u when u is not null, computed on the base-2 logarithms of the
   /// magnitudes: no intermediate can overflow for any finite gains and state (u and V beyond
   /// the largest double are clamped to ±DBL_MAX). The path control() and evaluate() take when
@@ -144,6 +149,35 @@ class NestedLaw : public Law, public Lyapunov {
  protected:
   NestedLaw() = default;
   NestedChain chain_;
+};
+
+/// V_a = Σ a_i W_i^{δ_i}, a_i > 0: the Lyapunov function of a nested law with a weight per
+/// stage (a_i = 1 is the paper's V). Each W_i^{δ_i} is homogeneous of degree deg V, so V_a is
+/// homogeneous of that degree, positive definite and C¹ wherever V is, and Theorem 1 applies to
+/// it as to V: V̇_a ≤ −C V_a^α on {V_a = 1} bounds the settling time the same way. Theorem 4's
+/// geometric condition is the same too (∂V_a/∂z_r = a_r ∂W_r^{δ_r}/∂z_r). The weights change
+/// the certificate, never the law. Why they are there: with every a_i = 1, stage i's gain must
+/// dominate the previous one's to the power m_i on the whole level set, and at r = 5, 6 the
+/// gains that would certify κ = −1/(r+1) are beyond what binary64 resolves; a small weight on
+/// the last stage lets a much smaller l_{r−1} and l_r pass (README, "Tuned gains").
+class StageWeightedLyapunov final : public Lyapunov {
+ public:
+  /// Throws std::invalid_argument (naming "stage_weights") unless a has the law's order and every
+  /// a_i is positive and finite. The law must outlive this object.
+  StageWeightedLyapunov(const NestedLaw& law, std::span<const double> a);
+  [[nodiscard]] int order() const noexcept override { return law_.order(); }
+  [[nodiscard]] double value(State z) const noexcept override;
+  [[nodiscard]] const Law* paired_law() const noexcept override { return &law_; }
+  void gradient(State z, std::span<double> g) const noexcept override;
+  [[nodiscard]] double degree() const noexcept override { return law_.degree(); }
+  [[nodiscard]] const NestedLaw& law() const noexcept { return law_; }
+  [[nodiscard]] std::span<const double> stage_weights() const noexcept {
+    return {a_.data(), static_cast<std::size_t>(law_.order())};
+  }
+
+ private:
+  const NestedLaw& law_;
+  std::array<double, kMaxOrder> a_{};
 };
 
 /// Hong's law ω^H_κ, κ ∈ [−1/r, 1/r] (Theorem 2), with β_0 = p_2, (β_i + 1) p_{i+1} = β_0 + 1.

@@ -50,6 +50,9 @@ struct ExactNestedLaw {
   Rational kappa;
   Rational c{1, 1};  // the modified law's c
   std::vector<double> gains;
+  /// The stage weights a_1..a_r of V_a = Σ a_i W_i^{δ_i} (StageWeightedLyapunov, hong.hpp);
+  /// empty: the paper's V, every a_i = 1.
+  std::vector<double> stage_weights;
 };
 
 /// The exact form of a constructed law: κ (and c) recovered as the rational with the smallest
@@ -62,7 +65,7 @@ struct ExactNestedLaw {
 class IntervalChain {
  public:
   /// Throws std::invalid_argument (naming the parameter) if r ∉ [1, kMaxOrder], κ is out of
-  /// the law's range, c < 1, the gains are not positive and finite, some p_i ≤ 0 (i ≤ r), or
+  /// the law's range, c < 1, the gains or stage weights are not positive and finite, some p_i ≤ 0 (i ≤ r), or
   /// V is not C¹ (an exponent of ∇V is negative: Hong's law with κ > 0).
   explicit IntervalChain(const ExactNestedLaw& law);
 
@@ -87,6 +90,8 @@ class IntervalChain {
     Exponent e, em1;       // B_{i+1} = −L_i ⌊x_i⌉^{e_i}: e_1 = m_1 q_1 m_2, e_i = q_i m_{i+1}; e_i − 1
     Exponent delta, dm1;   // δ_i, δ_i − 1
     Interval l, L;         // l_i, L_i = l_i^{m_{i+1}}
+    Interval a = 1.0;      // the stage weight a_i of V_a (1 for the paper's V)
+    bool a_one = true;     // a_i = 1: no product taken (the paper's V, enclosed as before)
     Interval m_val, e_val, delta_val, inv_mp1;
     bool delta_one = false;
   };
