@@ -14,12 +14,15 @@ namespace {
 // One homogeneous law of the nested family with its Lyapunov function.
 struct Nested {
   std::unique_ptr<NestedLaw> law_;
-  Nested(LawKind kind, int r, double kappa, const std::vector<double>& l, double c) {
+  std::unique_ptr<StageWeightedLyapunov> weighted_;  // the scenario's stage_weights: V_a instead of V
+  std::vector<double> a_;
+  Nested(LawKind kind, int r, double kappa, const std::vector<double>& l, double c, const std::vector<double>& a = {}) : a_(a) {
     if (kind == LawKind::hong) law_ = std::make_unique<HongLaw>(r, kappa, l);
     else law_ = std::make_unique<HongModifiedLaw>(r, kappa, l, c);
+    if (!a.empty()) weighted_ = std::make_unique<StageWeightedLyapunov>(*law_, a);
   }
   [[nodiscard]] const Law& law() const { return *law_; }
-  [[nodiscard]] const Lyapunov& V() const { return *law_; }
+  [[nodiscard]] const Lyapunov& V() const { return weighted_ ? static_cast<const Lyapunov&>(*weighted_) : *law_; }
   [[nodiscard]] const NestedChain& chain() const { return law_->chain(); }
   [[nodiscard]] double alpha() const { return law_->decay_exponent(); }
   [[nodiscard]] HomogeneousPair pair() const { return {law(), V(), law_->weights(), alpha()}; }
@@ -49,7 +52,7 @@ double certified_C(const Nested& n, const LawSpec& spec, const LevelSetOptions& 
   if (smooth) d.interval_check = "not run: V is not C1";
   else if (r > iv.max_order) d.interval_check = "not run: r = " + std::to_string(r) + " > " + std::to_string(iv.max_order);
   else {
-    const IntervalVerdict v = interval_check(*n.law_, iv);
+    const IntervalVerdict v = interval_check(*n.law_, iv, n.a_);
     d.interval_check = v.verdict;
     if (v.verdict != "refuted") {
       d.C_lower = v.C_lower;
@@ -141,17 +144,19 @@ Certificate certify_law(const LawSpec& spec, std::span<const double> z0, const L
   std::string reason;
   switch (spec.traits().certifies) {
   case Certifies::theorem1: {
-    const Nested n(spec.kind, r, spec.kappa, spec.gains, spec.c);
+    const Nested n(spec.kind, r, spec.kappa, spec.gains, spec.c, spec.stage_weights);
     const double C = certified_C(n, spec, opt, iv, "law", cert.checks, reason);
     if (C > 0.0) {
       cert.certified = true;
       cert.bound_at = [spec, C](State y) {
-        const Nested m(spec.kind, spec.r, spec.kappa, spec.gains, spec.c);
+        const Nested m(spec.kind, spec.r, spec.kappa, spec.gains, spec.c, spec.stage_weights);
         return theorem1(m.V().value(y), C, m.alpha());
       };
       cert.bound = cert.bound_at(z);
       cert.V0 = n.V().value(z);
-      cert.reason = "Theorem 1: V(z0)^(1-alpha) / (C (1-alpha)); " + c_basis(cert.checks);
+      cert.reason = std::string("Theorem 1: V(z0)^(1-alpha) / (C (1-alpha))") +
+                    (spec.stage_weights.empty() ? "" : " with V = V_a, the stage-weighted V of the scenario's stage_weights") +
+                    "; " + c_basis(cert.checks);
     }
     break;
   }

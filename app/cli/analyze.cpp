@@ -370,7 +370,7 @@ void add_tune_command(CLI::App& app) {
     double c = 1.0, l1 = 1.0;
     std::optional<double> margin, l_max, start_margin;
     std::optional<int> samples;
-    int max_evaluations = 60, kappa_steps = 0, weight_decades = 12;
+    int max_evaluations = 60, kappa_steps = 0, weight_decades = 24;
     double time_budget = 0.0;
     bool quiet = false;
     IntervalChoice interval{"auto", 4, 2'000'000};
@@ -404,7 +404,7 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--l-max", o->l_max, "largest gain tried (default: joint 1e12, beyond which dV/dt is not resolved in "
                                        "doubles; induction 1e6)");
   cmd->add_option("--samples", o->samples, "Halton points over {V = 1} per check during the search (default: joint "
-                                           "1500, induction 4000); the final re-check uses 20000")
+                                           "1500, weighted and induction 4000); the final re-check uses 20000")
       ->check(CLI::Range(100, 1000000));
   cmd->add_option("--max-evaluations", o->max_evaluations, "joint: optimiser evaluations per kappa step")
       ->check(CLI::Range(1, 100000))->capture_default_str();

@@ -40,6 +40,9 @@ struct LawSpec {
   double kappa_far = 0.25;         // fixed-time: k1 (far, > 0)
   std::vector<double> gains;       // l_1..l_r (levant: β_1..β_{r−1}, α; linear/pd: k_1..k_r)
   double c = 1.0;                  // hm (and the inner law of the switched laws when inner = hm)
+  // hong, hm: the stage weights a_i of the Lyapunov function the certificate uses,
+  // V_a = Σ a_i W_i^{δ_i} (hosm::StageWeightedLyapunov); empty: the paper's V. The law ignores them.
+  std::vector<double> stage_weights;
   LawKind inner = LawKind::hm;     // switched laws: hong | hm for ω̄
   std::optional<double> level;     // switched: A or B; computed from the analysis when absent
   // Robust extension (Theorem 4). When `robust` is false the law is the nominal ω.

@@ -6,7 +6,7 @@
 namespace hosm::app {
 
 std::vector<std::string> law_keys() {
-  return {"type", "kappa", "kappa_far", "gains", "c", "inner", "level", "robust", "P", "Q", "tau", "label",
+  return {"type", "kappa", "kappa_far", "gains", "c", "stage_weights", "inner", "level", "robust", "P", "Q", "tau", "label",
           "discretization", "gamma_hat", "estimate_disturbance", "integrated_bounds", "feedforward",
           "anti_windup", "a", "separation", "current_bandwidth", "velocity_scale", "velocity_limit", "estimator"};
 }
@@ -65,7 +65,7 @@ LawSpec parse_law(const YamlRef& node, int r, bool gains_required) {
   if (auto f = node.maybe("feedforward")) parse_feedforward(*f, s);
   if (s.kind == LawKind::cascade_pid) {
     // The cascade's gains come from its tuning rule, not from the keys of the homogeneous laws.
-    for (const char* k : {"kappa", "kappa_far", "gains", "c", "inner", "level", "robust", "P", "Q", "tau", "gamma_hat",
+    for (const char* k : {"kappa", "kappa_far", "gains", "c", "stage_weights", "inner", "level", "robust", "P", "Q", "tau", "gamma_hat",
                           "estimate_disturbance", "integrated_bounds", "discretization"})
       if (node.has(k)) node.child(k).fail("does not apply to cascade-pid (its gains come from its tuning rule)");
     s.cascade = parse_cascade(node);
@@ -94,6 +94,15 @@ LawSpec parse_law(const YamlRef& node, int r, bool gains_required) {
                                (n == r ? "a chain of order " + std::to_string(r)
                                        : "discretization: integrate, the chain of order r + 1 = " + std::to_string(n)) +
                                "), got " + std::to_string(s.gains.size()));
+  }
+  if (auto sw = node.maybe("stage_weights")) {
+    if (s.kind != LawKind::hong && s.kind != LawKind::hm)
+      sw->fail("applies to hong and hm only (the weights of their Lyapunov function, which the certificate uses)");
+    s.stage_weights = node.get_doubles("stage_weights");
+    if (static_cast<int>(s.stage_weights.size()) != n)
+      sw->fail("expected " + std::to_string(n) + " weights, one per stage, got " + std::to_string(s.stage_weights.size()));
+    for (double a : s.stage_weights)
+      if (!(a > 0.0) || !std::isfinite(a)) sw->fail("every weight must be positive and finite, got " + num(a));
   }
   if (node.has("gamma_hat")) s.gamma_hat = node.get_positive("gamma_hat");
   s.estimate_disturbance = node.get_bool("estimate_disturbance", false);

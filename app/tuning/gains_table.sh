@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's table of tuned gains (section "Tuned gains for orders 2 to 6"): for r = 2..6 and
-# kappa = -1/(r+1), Hong's law and the modified law (c = 1), both methods of `hosm tune` with
-# their default options (the joint method with a 300 s budget per run). Prints a Markdown table
+# kappa = -1/(r+1), Hong's law and the modified law (c = 1), the methods of `hosm tune` with
+# their default options (the joint method with a 300 s budget per run; METHODS=weighted for the
+# stage-weighted induction, whose gains cell also lists the stage weights a of its V_a). Prints a Markdown table
 # on stdout and keeps each run's JSON (and its stderr) in OUT_DIR.
 #
 #   [JOINT_OPTS=...] [LAWS=...] [METHODS=...] app/tuning/gains_table.sh [HOSM_BINARY] [OUT_DIR] [ORDERS]
@@ -46,15 +47,17 @@ for r in $orders; do
         continue
       fi
       # The fields, separated by "|" (tabs would collapse when empty), then formatted by printf (%.4g).
-      IFS="|" read -r ok kreached stage verdict clo cup csamp lr peak samples secs gains < <(jq -r '
+      IFS="|" read -r ok kreached stage verdict clo cup csamp lr peak samples secs gains weights message < <(jq -r '
         (.per_kappa[0] // {}) as $p | ($p.interval_check // {}) as $iv
         | [ .ok, (.kappa_reached // ""), (.failed_stage // ""), ($iv.verdict // "—"), ($iv.C_lower // ""), ($iv.C_upper // ""),
-            ($p.C_sampled // ""), (.l_r // ""), (.peak_abs_u_on_unit_level // ""), .samples, .seconds, (.gains | map(tostring) | join(" ")) ]
+            ($p.C_sampled // ""), (.l_r // ""), (.peak_abs_u_on_unit_level // ""), .samples, .seconds, (.gains | map(tostring) | join(" ")),
+            ((.stage_weights // []) | map(tostring) | join(" ")), (.message // "" | gsub("[|]"; "/")) ]
         | map(tostring) | join("|")' "$base.json")
       [ "$ok" = true ] || [ "$peak" != 0 ] || peak=""  # a failed induction reports no peak
       f() { if [ -z "$1" ] || [ "$1" = null ]; then printf -- "—"; else printf "%.4g" "$1"; fi; }
       if [ "$ok" = true ]; then outcome="certified (sampled)"; [ "$verdict" = proved ] && outcome="$outcome, proved"
       elif [ "$method" = joint ]; then outcome="stopped at kappa = $(f "$kreached")"
+      elif [ "$method" = weighted ]; then outcome="fails: $message"
       else outcome="fails at stage ${stage:-?}"; fi
       case "$verdict" in
         proved|undecided) iv="$verdict [$(f "$clo"), $(f "$cup")]" ;;
@@ -62,6 +65,9 @@ for r in $orders; do
       esac
       gtext=""
       for x in $gains; do gtext="$gtext${gtext:+, }$(f "$x")"; done
+      wtext=""
+      for x in $weights; do wtext="$wtext${wtext:+, }$(f "$x")"; done
+      [ -n "$wtext" ] && gtext="$gtext); a = ($wtext"
       echo "| $r | $law | $method | $outcome | ($gtext) | $(f "$lr") | $(f "$peak") | $(f "$csamp") | $iv | $samples | $(printf "%.1f" "$secs") |"
     done
   done

@@ -114,10 +114,10 @@ struct WeightedTuneOptions {
   double l1 = 1.0;         // l_1 (fixed: the time scale)
   double min_decay = 0.05; // C_i ≥ min_decay at every stage i ≥ 2 (search sample)
   double gain_max = 1e12;
-  int max_weight_decades = 12;   // trial weights a_i = a_{i−1} 10^{−k}, k = 0..this
+  int max_weight_decades = 24;   // trial weights a_i = a_{i−1} 10^{−k}, k = 0..this
   int polish_evaluations = 60;   // Subplex evaluations of the weight polish per stage
   int max_rounds = 3;            // dense re-check rounds (cutting planes) at the last stage
-  LevelSetOptions search{1500, 2, 60, 200};
+  LevelSetOptions search{4000, 2, 60, 200};  // 1500 (the joint default) failed the re-check at r = 6 (Hong)
   LevelSetOptions recheck{};
   double time_budget = 0.0;      // seconds; 0: none
   std::function<void(const std::string&)> progress;

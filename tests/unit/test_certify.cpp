@@ -90,3 +90,26 @@ TEST(Certify, TheBoundUsesTheIntervalLowerBoundOfCWhereItRuns) {
   EXPECT_NE(c4.checks[0].interval_check.find("not run"), std::string::npos);
   if (c4.certified) EXPECT_NE(c4.reason.find("sampled evidence"), std::string::npos) << c4.reason;
 }
+
+// Property: at r = 5 the gains of the weighted tuner are certified only with their stage-weighted
+// V (the scenario's stage_weights), and the perturbed chain settles within that bound; without
+// the weights (the paper's V) the same law is not certified.
+TEST(Certify, OrderFiveIsCertifiedWithItsStageWeightsAndSettlesWithinTheBound) {
+  const Scenario sc = load_scenario(scenario("certified-hm-r5.yaml"));
+  const BuiltEntry law = build_entry(sc.laws[0]);
+  const LawSpec& spec = law.specs[0];
+  ASSERT_EQ(spec.stage_weights.size(), 5u);
+  const Certificate cert = certify_law(spec, sc.chain.z0);
+  ASSERT_TRUE(cert.certified) << cert.reason;
+  EXPECT_NE(cert.reason.find("stage-weighted"), std::string::npos) << cert.reason;
+  RunRequest req;
+  req.record = false;
+  const ChainRunSetup setup = chain_setup(sc, law, req);  // 20 s at a 1e-6 s hold period
+  const RunRecord res = simulate_chain(setup);
+  const auto ts = res.channels[0].stats.settling_time();
+  ASSERT_TRUE(ts.has_value());
+  EXPECT_LE(*ts, cert.bound);
+  LawSpec plain = spec;
+  plain.stage_weights.clear();
+  EXPECT_FALSE(certify_law(plain, sc.chain.z0, {4000, 4, 200}).certified);
+}
