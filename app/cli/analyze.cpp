@@ -385,7 +385,9 @@ void add_tune_command(CLI::App& app) {
               "progress on stderr). --method joint (the default) optimises all gains at once for the least peak |u| on "
               "{V = 1} subject to C >= --margin, by a continuation in kappa from the exact linear design at kappa = 0; "
               "at r >= 4 it needs far smaller gains than --method induction, the stage-by-stage search of Theorem 3's "
-              "proof, which there fails or needs l_r beyond 1e5");
+              "proof, which there fails or needs l_r beyond 1e5. --method weighted is that induction with a weight per "
+              "stage in the Lyapunov function (the certificate's V_a; the law is unchanged): it certifies r = 5, 6 at "
+              "kappa = -1/(r+1), where the other two find no gains <= 1e12");
   cmd->add_option("--method", o->method, "joint, induction, or weighted (the induction with a weight per stage in V, "
                                          "one kappa; reaches r = 5, 6 at kappa = -1/(r+1))")
       ->check(CLI::IsMember({"joint", "induction", "weighted"}))

@@ -154,6 +154,8 @@ TEST(WeightedTune, CertifiesOrderFourWithASmallLastGain) {
   WeightedTuneOptions o;
   o.kind = NestedKind::modified;
   o.kappa = -0.2;
+  o.search = {1500, 2, 60, 200};  // a smaller budget than the defaults: enough at r = 4
+  o.max_weight_decades = 12;
   const WeightedTuneResult w = weighted_tune(4, o);
   ASSERT_TRUE(w.ok) << w.message;
   ASSERT_EQ(w.gains.size(), 4u);
