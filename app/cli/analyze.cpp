@@ -371,6 +371,7 @@ void add_tune_command(CLI::App& app) {
     std::optional<double> margin, l_max, start_margin;
     std::optional<int> samples;
     int max_evaluations = 60, kappa_steps = 0, weight_decades = 24;
+    std::string start = "auto";
     double time_budget = 0.0;
     bool quiet = false;
     IntervalChoice interval{"auto", 4, 2'000'000};
@@ -402,6 +403,12 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--start-margin", o->start_margin, "joint: the C of the exact kappa = 0 design the continuation "
                                                      "starts from (default: --margin; above it leaves room for the first steps)")
       ->check(CLI::Range(1e-6, 1e6));
+  cmd->add_option("--start", o->start, "joint: where the optimisation starts: kappa0 (the exact kappa = 0 design, then a "
+                                       "continuation in kappa), weighted (the weighted method's certified gains at the target "
+                                       "kappa, and its stage weights for every check), auto (kappa0 for r <= 4, weighted for "
+                                       "r >= 5, where the continuation stalls)")
+      ->check(CLI::IsMember({"auto", "kappa0", "weighted"}))
+      ->capture_default_str();
   cmd->add_option("--l1", o->l1, "l_1 (fixed: it sets the time scale)")->check(CLI::PositiveNumber)->capture_default_str();
   cmd->add_option("--l-max", o->l_max, "largest gain tried (default: joint 1e12, beyond which dV/dt is not resolved in "
                                        "doubles; induction 1e6)");
@@ -430,6 +437,9 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--P", o->P, "Theorem 4's P for --input-limit")->check(CLI::Range(1.0, 1e6))->capture_default_str();
   cmd->add_option("--Q", o->Q, "Theorem 4's Q for --input-limit")->check(CLI::Range(1.0, 1e6))->capture_default_str();
   cmd->callback([o, cmd] {
+    const bool joint_from_weighted =
+        o->method == "joint" && (o->start == "weighted" || (o->start == "auto" && o->r >= 5));
+    if (o->method != "joint" && cmd->count("--start") > 0) throw UsageError("--start: only for the joint method");
     const bool weighted = o->method == "weighted";
     const bool joint = o->method == "joint" || weighted;  // both take a C margin and kappa <= 0
     const NestedKind nk = o->kind == "hong" ? NestedKind::hong : NestedKind::modified;
@@ -448,14 +458,21 @@ void add_tune_command(CLI::App& app) {
     std::vector<double> kappas;
     for (const auto& k : o->kappas) kappas.push_back(parse_option_number(k, "--kappa"));
     for (double k : kappas) (void)make(kind, o->r, k, std::vector<double>(static_cast<std::size_t>(o->r), 1.0), o->c);
-    const double margin = o->margin.value_or(weighted ? 0.05 : joint ? 0.2 : 1.5);
+    const double margin = o->margin.value_or(weighted || joint_from_weighted ? 0.05 : joint ? 0.2 : 1.5);
     if (joint && !(margin > 0.0 && margin < 1e6)) throw UsageError("--margin: the joint method needs a C margin in (0, 1e6)");
     if (!joint && !(margin >= 1.0 && margin <= 1e6)) throw UsageError("--margin: the induction needs a factor in [1, 1e6]");
     const double l_max = o->l_max.value_or(joint ? 1e12 : 1e6);
     if (!(l_max > 1.0 && l_max <= 1e15)) throw UsageError("--l-max: must be in (1, 1e15]");
     if (!(l_max > o->l1)) throw UsageError("--l-max: must exceed --l1");
-    if ((!joint || weighted) && o->start_margin)
-      throw UsageError("--start-margin: only the joint method starts from a kappa = 0 design");
+    if ((!joint || weighted || joint_from_weighted) && o->start_margin)
+      throw UsageError("--start-margin: only the joint method from --start kappa0 starts from a kappa = 0 design");
+    if (joint_from_weighted) {
+      if (kappas.size() != 1) throw UsageError("--kappa: the joint method from --start weighted takes one kappa");
+      if (!(kappas[0] < 0.0)) throw UsageError("--kappa: the joint method from --start weighted needs kappa < 0");
+      if (o->input_limit)
+        throw UsageError("--input-limit: not with --start weighted (the certificate is for V_a, not the paper's V)");
+      if (cmd->count("--kappa-steps") > 0) throw UsageError("--kappa-steps: there is no continuation from --start weighted");
+    }
     if (weighted) {
       if (kappas.size() != 1) throw UsageError("--kappa: the weighted method takes one kappa");
       if (!(kappas[0] < 0.0)) throw UsageError("--kappa: the weighted method needs kappa < 0");
@@ -464,8 +481,9 @@ void add_tune_command(CLI::App& app) {
         if (cmd->count(k) > 0) throw UsageError(std::string(k) + ": only for the joint method");
       if (o->input_limit)  // its region {V <= V(z0)} is a level set of the paper's V, which is not the one certified
         throw UsageError("--input-limit: not with --method weighted (the certificate is for V_a, not the paper's V)");
-    } else {
-      if (cmd->count("--weight-decades") > 0) throw UsageError("--weight-decades: only for the weighted method");
+    } else if (!joint_from_weighted) {
+      if (cmd->count("--weight-decades") > 0)
+        throw UsageError("--weight-decades: only for the weighted method (or the joint method from --start weighted)");
     }
     if (joint && !weighted) {
       for (double k : kappas)
@@ -477,7 +495,11 @@ void add_tune_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     json rep;
     rep["method"] = o->method;
-    rep["method_note"] = weighted ? "weighted: stage by stage with a weight a_i per stage in V_a = sum a_i W_i^delta_i "
+    rep["method_note"] = joint_from_weighted
+                             ? "joint from --start weighted: the weighted method's certified gains and stage weights at the "
+                               "target kappa, then all gains at once (least peak |u| on the paper's {V = 1} subject to the "
+                               "sampled C of V_a >= margin)"
+                         : weighted ? "weighted: stage by stage with a weight a_i per stage in V_a = sum a_i W_i^delta_i "
                                     "(least l_i over trial weights with the sampled C >= margin at every order, then the "
                                     "weights polished for the largest C); the law is the paper's, only its certificate uses V_a"
                          : joint ? "joint: all gains at once (continuation in kappa from the exact kappa = 0 design; "
@@ -487,12 +509,13 @@ void add_tune_command(CLI::App& app) {
     rep["r"] = o->r;
     rep["kappas"] = vec_json(kappas);
     rep["margin"] = margin;
-    if (joint && !weighted) rep["start_margin"] = o->start_margin.value_or(margin);
+    if (joint && !weighted && !joint_from_weighted) rep["start_margin"] = o->start_margin.value_or(margin);
+    if (o->method == "joint") rep["start"] = joint_from_weighted ? "weighted" : "kappa0";
     std::vector<double> gains, stage_weights;
     bool ok = false;
     std::string message;
     long samples = 0;
-    if (weighted) {
+    if (weighted || joint_from_weighted) {
       WeightedTuneOptions wo;
       wo.kind = nk;
       wo.kappa = kappas[0];
@@ -521,8 +544,15 @@ void add_tune_command(CLI::App& app) {
       for (const WeightedStage& w : wr.stages)
         st.push_back({{"order", w.order}, {"gains", vec_json(w.gains)}, {"stage_weights", vec_json(w.stage_weights)}, {"C", jnum(w.C)}});
       rep["stages"] = st;
-    } else if (joint) {
+    }
+    if (joint_from_weighted && !ok) {
+      message = "the weighted start failed: " + message;
+    } else if (joint && !weighted) {
       JointTuneOptions jo;
+      if (joint_from_weighted) {  // all gains at once from the weighted method's certified gains, with its V_a
+        jo.start_gains = gains;
+        jo.stage_weights = stage_weights;
+      }
       jo.kind = nk;
       jo.kappas = kappas;
       jo.c = o->c;
@@ -530,12 +560,14 @@ void add_tune_command(CLI::App& app) {
       jo.min_decay = margin;
       jo.start_decay = o->start_margin.value_or(margin);
       jo.gain_max = l_max;
+      if (joint_from_weighted) jo.search.samples = 4000;  // the weighted method's sample (1500 failed at r = 6)
       if (o->samples) jo.search.samples = *o->samples;
       jo.max_evaluations = o->max_evaluations;
       jo.kappa_steps = o->kappa_steps;
       jo.time_budget = o->time_budget;
       if (!o->quiet) jo.progress = [](const std::string& line) { std::cerr << line << "\n" << std::flush; };
       JointTuneResult jr;
+      if (!o->quiet && joint_from_weighted) std::cerr << "joint r=" << o->r << ": all gains at once from the weighted start...\n" << std::flush;
       try {
         jr = joint_tune(o->r, jo);
       } catch (const std::invalid_argument& e) {
@@ -544,16 +576,16 @@ void add_tune_command(CLI::App& app) {
       gains = jr.gains;
       ok = jr.ok;
       message = jr.message;
-      samples = jr.samples;
+      samples += jr.samples;  // plus the weighted start's, when it ran
       rep["kappa_reached"] = jr.kappa_reached;
       rep["evaluations"] = jr.evaluations;
-      rep["checks"] = jr.checks;
+      rep["checks"] = jr.checks + (joint_from_weighted ? rep.value("checks", 0L) : 0L);
       rep["C_search"] = vec_json(jr.C);
       json path = json::array();
       for (const KappaStep& st : jr.path)
         path.push_back({{"kappa", st.kappa}, {"gains", vec_json(st.gains)}, {"C", jnum(st.C)}, {"peak_abs_u", jnum(st.peak_control)}});
       rep["path"] = path;
-    } else {
+    } else if (!joint) {
       TuneOptions t;
       t.kind = nk;
       t.kappas = kappas;
@@ -645,10 +677,10 @@ void add_tune_command(CLI::App& app) {
         for (std::size_t i = 0; i < gains.size(); ++i) os << (i ? ", " : "") << num_exact(gains[i]);
         os << "]\n";
         if (o->kind == "hm") os << "c: " << o->c << "\n";
-        if (!stage_weights.empty()) {
-          os << "# certified with V_a = sum a_i W_i^delta_i, stage weights a = [";
+        if (!stage_weights.empty()) {  // the certificate's V_a (hosm certify and expect: use it; the law does not)
+          os << "stage_weights: [";
           for (std::size_t i = 0; i < stage_weights.size(); ++i) os << (i ? ", " : "") << num_exact(stage_weights[i]);
-          os << "] (hosm analyze --stage-weights checks it; the law does not use them)\n";
+          os << "]  # V_a = sum a_i W_i^delta_i, the Lyapunov function of the certificate\n";
         }
       });
     }

@@ -166,16 +166,26 @@ JointTuneResult joint_tune(int r, const JointTuneOptions& opt) {
     (void)make_law(opt.kind, r, k, opt.c, Vec(ix(r), 1.0));  // validates κ
     if (k > 0.0) throw std::invalid_argument("kappas: the joint method needs kappa <= 0 (V^H is not C1 for kappa > 0)");
   }
+  const bool given_start = !opt.start_gains.empty();
+  if (given_start && static_cast<int>(opt.start_gains.size()) != r)
+    throw std::invalid_argument("start_gains: expected " + std::to_string(r) + " values");
+  if (given_start && opt.kappas.size() != 1) throw std::invalid_argument("kappas: a given start needs exactly one kappa");
+  if (!opt.stage_weights.empty() && (static_cast<int>(opt.stage_weights.size()) != r || !given_start))
+    throw std::invalid_argument("stage_weights: need r values and a given start");
   JointTuneResult res;
   const double target = *std::min_element(opt.kappas.begin(), opt.kappas.end());
   const double lo = std::log(opt.gain_min), hi = std::log(opt.gain_max);
 
   // The sampled C at κ, and the |ω| peak, for gains l (search sample or a given one).
   LevelSetOptions search = opt.search;
+  const bool weighted = !opt.stage_weights.empty();
   auto measure_C = [&](double kappa, const Vec& l, const LevelSetOptions& lo_opt, DecayReport* rep = nullptr) {
-    if (kappa == 0.0 && (opt.kind == NestedKind::hong || opt.c == 1.0)) return linear_decay_constant(l);  // exact
+    if (kappa == 0.0 && !weighted && (opt.kind == NestedKind::hong || opt.c == 1.0)) return linear_decay_constant(l);  // exact
     const auto law = make_law(opt.kind, r, kappa, opt.c, l);
-    DecayReport d = check_decay({*law, *law, law->weights(), law->decay_exponent()}, lo_opt);
+    std::unique_ptr<StageWeightedLyapunov> Va;
+    if (weighted) Va = std::make_unique<StageWeightedLyapunov>(*law, opt.stage_weights);
+    const Lyapunov& V = Va ? static_cast<const Lyapunov&>(*Va) : *law;
+    DecayReport d = check_decay({*law, V, law->weights(), law->decay_exponent()}, lo_opt);
     res.samples += d.evaluations;
     ++res.checks;
     // Unresolved (the interval enclosure of V̇ at a local maximum reaches 0): no evidence at all.
@@ -258,9 +268,30 @@ JointTuneResult joint_tune(int r, const JointTuneOptions& opt) {
     return st;
   };
 
-  // 1. κ = 0 (exact), 2. continuation in κ.
-  Vec gains = linear_start(r, opt.l1, opt.start_decay > 0.0 ? opt.start_decay : opt.min_decay, opt.gain_max);
-  {
+  // 1. κ = 0 (exact), 2. continuation in κ; or the given start at the target.
+  Vec gains = given_start ? opt.start_gains
+                          : linear_start(r, opt.l1, opt.start_decay > 0.0 ? opt.start_decay : opt.min_decay, opt.gain_max);
+  if (given_start) {
+    KappaStep s0;
+    s0.kappa = target;
+    s0.gains = gains;
+    s0.C = min_C(in_force(target), gains);
+    s0.feasible = s0.C >= opt.min_decay;
+    s0.peak_control = peak_of(in_force(target), gains);
+    res.path.push_back(s0);
+    const KappaStep st = step_at(target, gains);  // all gains at once, from the given start
+    if (st.feasible) {
+      gains = st.gains;
+      res.path.push_back(st);
+    }
+    if (opt.progress) {
+      std::ostringstream s;
+      s << "joint r=" << r << ": from the given start at kappa = " << target << ": l = " << gains_text(gains)
+        << ", C = " << (st.feasible ? st.C : s0.C) << ", peak |u| = " << (st.feasible ? st.peak_control : s0.peak_control)
+        << " (" << std::fixed << std::setprecision(1) << elapsed() << " s)";
+      opt.progress(s.str());
+    }
+  } else {
     KappaStep s0;
     s0.kappa = 0.0;
     s0.gains = gains;
@@ -275,7 +306,7 @@ JointTuneResult joint_tune(int r, const JointTuneOptions& opt) {
     }
   }
   const int steps = opt.kappa_steps > 0 ? opt.kappa_steps : r + 1;
-  double kappa = 0.0, h = target / steps;
+  double kappa = given_start ? target : 0.0, h = target / steps;
   int halvings = 0;
   std::string stop;
   while (kappa > target && target < 0.0) {

@@ -60,6 +60,13 @@ struct JointTuneOptions {
   double time_budget = 0.0;     // seconds; 0: none. When spent, the run stops with what it has.
   /// Called after each κ step with a line of progress (for stderr).
   std::function<void(const std::string&)> progress;
+  /// Start at the target κ from these gains instead of the κ = 0 design and the continuation
+  /// (one κ listed): the profile optimisation runs there directly. With stage_weights, every check
+  /// uses V_a = Σ a_i W_i^{δ_i} (StageWeightedLyapunov) instead of the paper's V; the peak |ω|
+  /// stays measured on the paper's {V = 1}. `hosm tune` fills both from weighted_tune at r ≥ 5,
+  /// where the continuation stalls (README, "Tuned gains").
+  std::vector<double> start_gains;
+  std::vector<double> stage_weights;
 };
 
 /// One step of the continuation in κ.

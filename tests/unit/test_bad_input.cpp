@@ -109,6 +109,11 @@ std::vector<Case> cases() {
       {"weighted tune kappa zero", "tune --method weighted --law hm --r 3 --kappa 0", "", {"--kappa"}},
       {"weighted tune kappa-steps", "tune --method weighted --law hm --r 3 --kappa -1/4 --kappa-steps 3", "", {"--kappa-steps"}},
       {"weight decades on joint", "tune --law hm --r 3 --kappa -1/4 --weight-decades 3", "", {"--weight-decades"}},
+      {"start on the induction", "tune --method induction --law hm --r 3 --kappa -1/4 --start weighted", "", {"--start"}},
+      {"start unknown", "tune --law hm --r 3 --kappa -1/4 --start middle", "", {"--start"}},
+      {"weighted start two kappas", "tune --law hm --r 5 --kappa -1/6,-1/7", "", {"--kappa"}},
+      {"weighted start and start-margin", "tune --law hm --r 3 --kappa -1/4 --start weighted --start-margin 0.3", "",
+       {"--start-margin"}},
       // files
       {"missing scenario", "run {d}/missing.yaml", "", {"missing.yaml", "no such file"}},
       {"a folder as the scenario", "run " + kSrc + "/assets/scenarios", "", {"is a folder"}},

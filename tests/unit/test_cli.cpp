@@ -132,6 +132,32 @@ TEST(Cli, TuneJointReportsTheMethodTheChecksAndTheCost) {
   EXPECT_NE(e["sampled_claim"].get<std::string>().find("not proved"), std::string::npos);
 }
 
+// The weighted method through the CLI (r = 3, fast): the JSON gives the stage weights, the
+// interval check proves V̇_a < 0 with them, --out writes the gains and the weights (law keys),
+// and `analyze --stage-weights` with those numbers reaches the same verdict.
+TEST(Cli, TuneWeightedGivesTheStageWeightsAndAnalyzeChecksThem) {
+  const std::string yaml = ::testing::TempDir() + "weighted_" + std::to_string(::getpid()) + ".yaml";
+  const Result t = run("tune --method weighted --law hm --r 3 --kappa -1/4 --weight-decades 6 --quiet --out " + yaml);
+  ASSERT_EQ(t.code, 0) << t.err;
+  const auto j = nlohmann::json::parse(t.out);
+  EXPECT_EQ(j["method"], "weighted");
+  ASSERT_EQ(j["stage_weights"].size(), 3u);
+  EXPECT_EQ(j["per_kappa"][0]["interval_check"]["verdict"], "proved");
+  std::string gains, weights;
+  for (const auto& g : j["gains"]) gains += (gains.empty() ? "" : ",") + nlohmann::json(g.get<double>()).dump();
+  for (const auto& a : j["stage_weights"]) weights += (weights.empty() ? "" : " ") + nlohmann::json(a.get<double>()).dump();
+  const Result a = run("analyze --law hm --r 3 --kappa -1/4 --gains " + gains + " --stage-weights " + weights + " --quiet");
+  ASSERT_EQ(a.code, 0) << a.err;
+  const auto ja = nlohmann::json::parse(a.out);
+  EXPECT_TRUE(ja["laws"][0]["certified"].get<bool>());
+  EXPECT_EQ(ja["laws"][0]["interval_check"]["verdict"], "proved");
+  EXPECT_EQ(ja["laws"][0]["stage_weights"].size(), 3u);
+  std::ifstream in(yaml);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("stage_weights: ["), std::string::npos) << ss.str();
+}
+
 // analyze reports the interval check beside the sampled C, and the settling-time bound rests on
 // its rigorous lower bound of C (the shipped Hong gains: sampled C = 1.186, proved C >= 1.128).
 TEST(Cli, AnalyzeReportsTheIntervalCheckAndBoundsWithItsLowerBound) {

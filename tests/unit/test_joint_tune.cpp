@@ -183,3 +183,34 @@ TEST(WeightedTune, RejectsUnusableOptions) {
   o.kappa = 0.1;
   EXPECT_THROW((void)weighted_tune(3, o), std::invalid_argument);
 }
+
+// Property: the joint method from a given start (the weighted method's certified gains and its
+// stage weights, what `hosm tune` does at r >= 5) keeps the certificate with V_a and does not
+// raise the peak |ω| on the paper's {V = 1} above the start's.
+TEST(JointTune, FromTheWeightedStartKeepsTheCertificateAndLowersThePeak) {
+  WeightedTuneOptions wo;
+  wo.kind = NestedKind::modified;
+  wo.kappa = -0.2;
+  wo.search = {1500, 2, 60, 200};
+  wo.max_weight_decades = 12;
+  const WeightedTuneResult w = weighted_tune(4, wo);
+  ASSERT_TRUE(w.ok) << w.message;
+  JointTuneOptions o = fast_options(NestedKind::modified, -0.2);
+  o.min_decay = 0.05;
+  o.start_gains = w.gains;
+  o.stage_weights = w.stage_weights;
+  const JointTuneResult j = joint_tune(4, o);
+  ASSERT_TRUE(j.ok) << j.message;
+  EXPECT_EQ(j.kappa_reached, -0.2);
+  const HongModifiedLaw start(4, -0.2, w.gains, 1.0), tuned(4, -0.2, j.gains, 1.0);
+  EXPECT_LE(peak_of(tuned), peak_of(start) * 1.01);
+  const StageWeightedLyapunov V(tuned, w.stage_weights);
+  const DecayReport d = check_decay({tuned, V, tuned.weights(), tuned.decay_exponent()}, {30000, 10, 400, 6000});
+  EXPECT_TRUE(d.decreasing) << d.claim;
+  // A given start needs one kappa; weights need a given start.
+  o.kappas = {-0.2, -0.25};
+  EXPECT_THROW((void)joint_tune(4, o), std::invalid_argument);
+  o.kappas = {-0.2};
+  o.start_gains.clear();
+  EXPECT_THROW((void)joint_tune(4, o), std::invalid_argument);
+}
