@@ -377,8 +377,22 @@ JointTuneResult joint_tune(int r, const JointTuneOptions& opt) {
     res.path.push_back(st);
     std::tie(passed, worst) = recheck();
   }
+  bool kept_start = false;
+  if (given_start && reached && !passed && res.gains != opt.start_gains) {
+    // The optimised gains fail the dense re-check: fall back to the start, which is certified
+    // when it passes the same re-check (measured: Hong, r = 6, from the weighted start).
+    const Vec optimised = res.gains;
+    res.gains = opt.start_gains;
+    std::tie(passed, worst) = recheck();
+    kept_start = passed;
+    if (!passed) {
+      res.gains = optimised;
+      (void)recheck();
+    }
+  }
   res.ok = reached && passed;
-  if (res.ok) res.message = "ok";
+  if (res.ok && kept_start) res.message = "ok (the given start: the optimised gains failed the dense re-check)";
+  else if (res.ok) res.message = "ok";
   else if (!reached) res.message = "the continuation in kappa stopped at kappa = " + std::to_string(res.kappa_reached) + ": " + stop;
   else res.message = "the gains at the target fail the dense re-check (dV/dt >= 0 found, or not resolved in doubles)";
   res.seconds = elapsed();
