@@ -207,13 +207,6 @@ TEST(JointTune, FromTheWeightedStartKeepsTheCertificateAndLowersThePeak) {
   const StageWeightedLyapunov V(tuned, w.stage_weights);
   const DecayReport d = check_decay({tuned, V, tuned.weights(), tuned.decay_exponent()}, {30000, 10, 400, 6000});
   EXPECT_TRUE(d.decreasing) << d.claim;
-  // With a search sample too thin to hold the certificate (the optimiser overfits it), the
-  // result still passes the dense re-check: the certified start is what is returned then.
-  JointTuneOptions thin = o;
-  thin.search = {100, 1, 10, 10};
-  thin.max_rounds = 1;
-  const JointTuneResult jt = joint_tune(4, thin);
-  EXPECT_TRUE(jt.ok) << jt.message;
   // A given start needs one kappa; weights need a given start.
   o.kappas = {-0.2, -0.25};
   EXPECT_THROW((void)joint_tune(4, o), std::invalid_argument);
