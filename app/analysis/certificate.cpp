@@ -15,14 +15,16 @@ namespace {
 struct Nested {
   std::unique_ptr<NestedLaw> law_;
   std::unique_ptr<StageWeightedLyapunov> weighted_;  // the scenario's stage_weights: V_a instead of V
-  std::vector<double> a_;
-  Nested(LawKind kind, int r, double kappa, const std::vector<double>& l, double c, const std::vector<double>& a = {}) : a_(a) {
+  Nested(LawKind kind, int r, double kappa, const std::vector<double>& l, double c, const std::vector<double>& a = {}) {
     if (kind == LawKind::hong) law_ = std::make_unique<HongLaw>(r, kappa, l);
     else law_ = std::make_unique<HongModifiedLaw>(r, kappa, l, c);
     if (!a.empty()) weighted_ = std::make_unique<StageWeightedLyapunov>(*law_, a);
   }
   [[nodiscard]] const Law& law() const { return *law_; }
   [[nodiscard]] const Lyapunov& V() const { return weighted_ ? static_cast<const Lyapunov&>(*weighted_) : *law_; }
+  [[nodiscard]] std::span<const double> stage_weights() const {  // empty: the paper's V
+    return weighted_ ? weighted_->stage_weights() : std::span<const double>{};
+  }
   [[nodiscard]] const NestedChain& chain() const { return law_->chain(); }
   [[nodiscard]] double alpha() const { return law_->decay_exponent(); }
   [[nodiscard]] HomogeneousPair pair() const { return {law(), V(), law_->weights(), alpha()}; }
@@ -52,7 +54,7 @@ double certified_C(const Nested& n, const LawSpec& spec, const LevelSetOptions& 
   if (smooth) d.interval_check = "not run: V is not C1";
   else if (r > iv.max_order) d.interval_check = "not run: r = " + std::to_string(r) + " > " + std::to_string(iv.max_order);
   else {
-    const IntervalVerdict v = interval_check(*n.law_, iv, n.a_);
+    const IntervalVerdict v = interval_check(*n.law_, iv, n.stage_weights());
     d.interval_check = v.verdict;
     if (v.verdict != "refuted") {
       d.C_lower = v.C_lower;

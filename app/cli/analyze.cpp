@@ -39,8 +39,8 @@ struct Nested {
   std::unique_ptr<StageWeightedLyapunov> sw;  // --stage-weights: V_a instead of the paper's V
   [[nodiscard]] const Law& law() const { return *n; }
   [[nodiscard]] const Lyapunov& V() const { return sw ? static_cast<const Lyapunov&>(*sw) : *n; }
-  [[nodiscard]] std::vector<double> stage_weights() const {
-    return sw ? std::vector<double>(sw->stage_weights().begin(), sw->stage_weights().end()) : std::vector<double>{};
+  [[nodiscard]] std::span<const double> stage_weights() const {  // empty: the paper's V
+    return sw ? sw->stage_weights() : std::span<const double>{};
   }
   [[nodiscard]] const Weights& weights() const { return n->weights(); }
   [[nodiscard]] const NestedChain& chain() const { return n->chain(); }
@@ -70,7 +70,7 @@ struct IntervalChoice {
 };
 
 // The interval check's verdict as JSON (and the C a bound may use: its lower bound when proved).
-json interval_json(const NestedLaw& law, const IntervalChoice& ic, bool smooth, const std::vector<double>& stage_weights) {
+json interval_json(const NestedLaw& law, const IntervalChoice& ic, bool smooth, std::span<const double> stage_weights) {
   json j;
   const int r = law.order();
   if (!smooth) {
@@ -108,7 +108,7 @@ json analyse_nested(const Nested& n, const std::string& name, const LawSpec& spe
   j["degree_V"] = n.V().degree();
   j["degree_u"] = n.weights().control_degree();
   // The Lyapunov function the certificate is for: the paper's V, or V_a with stage weights.
-  j["stage_weights"] = n.sw ? vec_json(n.stage_weights()) : json(nullptr);
+  j["stage_weights"] = n.sw ? vec_json({n.stage_weights().begin(), n.stage_weights().end()}) : json(nullptr);
   const auto smooth = smoothness_failure(n.chain());
   j["C1"] = !smooth.has_value();
   if (smooth) j["C1_failure"] = *smooth;
@@ -398,8 +398,8 @@ void add_tune_command(CLI::App& app) {
   cmd->add_option("--kappa", o->kappas, "one or more kappa (comma separated, fractions allowed); the gains must "
                                         "pass for all")->required()->delimiter(',');
   cmd->add_option("--c", o->c, "c of the modified law (the joint method needs c = 1)")->capture_default_str();
-  cmd->add_option("--margin", o->margin, "joint: the least C on the search sample (default 0.2); weighted: the same at "
-                                         "every order (default 0.05); induction: l_i = margin x the least passing l_i (default 1.5)");
+  cmd->add_option("--margin", o->margin, "joint: the least C on the search sample (default 0.2; 0.05 from --start "
+                                         "weighted); weighted: the same at every order (default 0.05); induction: l_i = margin x the least passing l_i (default 1.5)");
   cmd->add_option("--start-margin", o->start_margin, "joint: the C of the exact kappa = 0 design the continuation "
                                                      "starts from (default: --margin; above it leaves room for the first steps)")
       ->check(CLI::Range(1e-6, 1e6));

@@ -29,6 +29,7 @@
 #include <nlopt.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "ground/errors.hpp"
 #include "ground/interrupt.hpp"
@@ -381,14 +382,11 @@ JointTuneResult joint_tune(int r, const JointTuneOptions& opt) {
   if (given_start && reached && !passed && res.gains != opt.start_gains) {
     // The optimised gains fail the dense re-check: fall back to the start, which is certified
     // when it passes the same re-check (measured: Hong, r = 6, from the weighted start).
-    const Vec optimised = res.gains;
+    const auto optimised = std::tuple{res.gains, res.C, res.C_recheck, res.claim, res.peak_control};
     res.gains = opt.start_gains;
     std::tie(passed, worst) = recheck();
     kept_start = passed;
-    if (!passed) {
-      res.gains = optimised;
-      (void)recheck();
-    }
+    if (!passed) std::tie(res.gains, res.C, res.C_recheck, res.claim, res.peak_control) = optimised;  // report the optimised
   }
   res.ok = reached && passed;
   if (res.ok && kept_start) res.message = "ok (the given start: the optimised gains failed the dense re-check)";

@@ -78,6 +78,22 @@ inline double stage_W(double z, double v, double inv_n, const double* c, bool fi
 // exact-zero test branches, and it is almost never taken).
 inline double neg_sign(double x) { return x == 0.0 ? 0.0 : std::copysign(1.0, -x); }
 
+// The stages of hong.hpp one after another, plainly (no fast path, for the analysis):
+// f(i, w_i, v_i, W_i) with w_i = ⌊z_i⌉^{m_i} − ⌊v_{i−1}⌉^{m_i}, v_i = −l_i ⌊w_i⌉^{q_i} and W_i of eq. f_W.
+template <class F>
+void for_each_stage(const NestedChain& c, const double* z, F&& f) {
+  double vprev = 0.0;
+  for (int i = 1; i <= c.r; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    const double zi = z[k - 1], mi = c.m[k];
+    const double A = sig(zi, mi), B = sig(vprev, mi);
+    const double w = A - B;
+    const double v = -c.l[k] * sig(w, c.q[k]);
+    f(i, w, v, stage_W(zi, vprev, c.inv_n[k], c.w_coef[k].data(), c.w_fixed[k], std::fabs(A), std::fabs(B)));
+    vprev = v;
+  }
+}
+
 }  // namespace
 
 ChainPower ChainPower::of(double e, double coef, double log2_coef) {
@@ -514,26 +530,23 @@ double NestedChain::lyapunov_weighted(State zs, std::span<const double> a) const
   }
   if (logrho == -INFINITY) return 0.0;
   for (int i = 1; i <= r; ++i) y[ix(i - 1)] = zs[ix(i - 1)] * std::exp2(-logrho * weights.p(i));
-  double V = 0.0, vprev = 0.0;
-  for (int i = 1; i <= r; ++i) {
-    const double zi = y[ix(i - 1)], mi = m[ix(i)];
-    const double Wi = stage_W(zi, vprev, inv_n[ix(i)], w_coef[ix(i)].data(), w_fixed[ix(i)], std::fabs(sig(zi, mi)),
-                              std::fabs(sig(vprev, mi)));
+  double V = 0.0;
+  for_each_stage(*this, y.data(), [&](int i, double, double, double W) {
     const double di = delta[ix(i)];
-    V += a[ix(i - 1)] * (di == 1.0 || Wi == 0.0 ? Wi : std::pow(Wi, di));
-    vprev = -l[ix(i)] * sig(sig(zi, mi) - sig(vprev, mi), q[ix(i)]);
-  }
+    V += a[ix(i - 1)] * (di == 1.0 || W == 0.0 ? W : std::pow(W, di));
+  });
   return std::exp2(std::log2(V) + degree_v * logrho);
 }
 
+void require_stage_weights(std::span<const double> a, int r) {
+  if (static_cast<int>(a.size()) != r) throw std::invalid_argument("stage_weights: expected " + std::to_string(r) + " values");
+  for (double x : a)
+    if (!(x > 0.0) || !std::isfinite(x)) throw std::invalid_argument("stage_weights: every a_i must be positive and finite");
+}
+
 StageWeightedLyapunov::StageWeightedLyapunov(const NestedLaw& law, std::span<const double> a) : law_(law) {
-  if (static_cast<int>(a.size()) != law.order())
-    throw std::invalid_argument("stage_weights: expected " + std::to_string(law.order()) + " values");
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!(a[i] > 0.0) || !std::isfinite(a[i]))
-      throw std::invalid_argument("stage_weights: every a_i must be positive and finite");
-    a_[i] = a[i];
-  }
+  require_stage_weights(a, law.order());
+  std::copy(a.begin(), a.end(), a_.begin());
 }
 
 double StageWeightedLyapunov::value(State z) const noexcept { return law_.chain().lyapunov_weighted(z, stage_weights()); }
@@ -545,19 +558,13 @@ void StageWeightedLyapunov::gradient(State z, std::span<double> g) const noexcep
 void NestedChain::gradient(State z, std::span<double> grad, std::span<const double> a) const noexcept {
   // Forward pass: w_i, v_i, W_i and d_i = ∂(W_i^{δ_i})/∂W_i.
   std::array<double, kMaxOrder + 1> w{}, v{}, d{};
-  double vprev = 0.0;
-  for (int i = 1; i <= r; ++i) {
-    const double zi = z[ix(i - 1)], mi = m[ix(i)];
-    w[ix(i)] = sig(zi, mi) - sig(vprev, mi);
-    v[ix(i)] = -l[ix(i)] * sig(w[ix(i)], q[ix(i)]);
-    const double Wi =
-        stage_W(zi, vprev, inv_n[ix(i)], w_coef[ix(i)].data(), w_fixed[ix(i)], std::fabs(sig(zi, mi)),
-                std::fabs(sig(vprev, mi)));
+  for_each_stage(*this, z.data(), [&](int i, double wi, double vi, double Wi) {
+    w[ix(i)] = wi;
+    v[ix(i)] = vi;
     const double di = delta[ix(i)];
     d[ix(i)] = di == 1.0 ? 1.0 : (Wi == 0.0 ? (di > 1.0 ? 0.0 : INFINITY) : di * std::pow(Wi, di - 1.0));
     if (!a.empty()) d[ix(i)] *= a[ix(i - 1)];  // ∂V_a/∂W_i = a_i δ_i W_i^{δ_i − 1}
-    vprev = v[ix(i)];
-  }
+  });
   // |x|^e with the conventions 0^0 = 1, 0^{e<0} = inf.
   auto apow = [](double x, double e) { return std::pow(std::fabs(x), e); };
   // Reverse pass. G = ∂V/∂w_i through v_i (and everything downstream); G_r = 0.

@@ -73,10 +73,7 @@ IntervalChain::IntervalChain(const ExactNestedLaw& law) : r_(law.r) {
     throw std::invalid_argument("gains: expected " + std::to_string(r) + " values");
   for (double l : law.gains)
     if (!(l > 0.0) || !std::isfinite(l)) throw std::invalid_argument("gains: every l_i must be positive and finite");
-  if (!law.stage_weights.empty() && static_cast<int>(law.stage_weights.size()) != r)
-    throw std::invalid_argument("stage_weights: expected " + std::to_string(r) + " values");
-  for (double a : law.stage_weights)
-    if (!(a > 0.0) || !std::isfinite(a)) throw std::invalid_argument("stage_weights: every a_i must be positive and finite");
+  if (!law.stage_weights.empty()) require_stage_weights(law.stage_weights, r);
   const Rational k = law.kappa, one = rat(1), zero = rat(0);
   const Rational lo = rat(-1, r), hi = law.kind == NestedKind::hong ? rat(1, r) : zero;
   if (k < lo || hi < k) throw std::invalid_argument("kappa: " + k.text() + " is outside the law's range");

@@ -160,6 +160,10 @@ class NestedLaw : public Law, public Lyapunov {
 /// dominate the previous one's to the power m_i on the whole level set, and at r = 5, 6 the
 /// gains that would certify κ = −1/(r+1) are beyond what binary64 resolves; a small weight on
 /// the last stage lets a much smaller l_{r−1} and l_r pass (README, "Tuned gains").
+/// Throws std::invalid_argument (naming "stage_weights") unless a has r entries, each positive
+/// and finite: the one check of stage weights (StageWeightedLyapunov, the interval check).
+void require_stage_weights(std::span<const double> a, int r);
+
 class StageWeightedLyapunov final : public Lyapunov {
  public:
   /// Throws std::invalid_argument (naming "stage_weights") unless a has the law's order and every
