@@ -80,6 +80,22 @@ double least_passing(F&& ok, double lo, double hi, double g, double tol) {
   return b;
 }
 
+// The sampled C of a law on {V = 1} (a: stage weights of V_a; empty: the paper's V), or −inf when
+// the check is unresolved (the interval enclosure of V̇ at a local maximum reaches 0: no evidence
+// at all); counts the points and the check into samples, checks, and hands the report to *rep.
+double sampled_C(const NestedLaw& law, std::span<const double> a, const LevelSetOptions& lo, long& samples, long& checks,
+                 DecayReport* rep) {
+  std::unique_ptr<StageWeightedLyapunov> Va;
+  if (!a.empty()) Va = std::make_unique<StageWeightedLyapunov>(law, a);
+  const Lyapunov& V = Va ? static_cast<const Lyapunov&>(*Va) : law;
+  DecayReport d = check_decay({law, V, law.weights(), law.decay_exponent()}, lo);
+  samples += d.evaluations;
+  ++checks;
+  const double C = std::isfinite(d.C) && d.resolved ? d.C : -kInf;
+  if (rep) *rep = std::move(d);
+  return C;
+}
+
 // Subplex on f from x (in place), within [lo, hi]; f's best point is kept by the caller.
 void subplex(Vec& x, double lo, double hi, int max_eval, double step, const std::function<double(const Vec&)>& f) {
   if (x.empty()) return;
@@ -182,17 +198,7 @@ JointTuneResult joint_tune(int r, const JointTuneOptions& opt) {
   const bool weighted = !opt.stage_weights.empty();
   auto measure_C = [&](double kappa, const Vec& l, const LevelSetOptions& lo_opt, DecayReport* rep = nullptr) {
     if (kappa == 0.0 && !weighted && (opt.kind == NestedKind::hong || opt.c == 1.0)) return linear_decay_constant(l);  // exact
-    const auto law = make_law(opt.kind, r, kappa, opt.c, l);
-    std::unique_ptr<StageWeightedLyapunov> Va;
-    if (weighted) Va = std::make_unique<StageWeightedLyapunov>(*law, opt.stage_weights);
-    const Lyapunov& V = Va ? static_cast<const Lyapunov&>(*Va) : *law;
-    DecayReport d = check_decay({*law, V, law->weights(), law->decay_exponent()}, lo_opt);
-    res.samples += d.evaluations;
-    ++res.checks;
-    // Unresolved (the interval enclosure of V̇ at a local maximum reaches 0): no evidence at all.
-    const double C = std::isfinite(d.C) && d.resolved ? d.C : -kInf;
-    if (rep) *rep = std::move(d);
-    return C;
+    return sampled_C(*make_law(opt.kind, r, kappa, opt.c, l), opt.stage_weights, lo_opt, res.samples, res.checks, rep);
   };
   auto measure_peak = [&](double kappa, const Vec& l, const LevelSetOptions& lo_opt) {
     const auto law = make_law(opt.kind, r, kappa, opt.c, l);
@@ -412,15 +418,8 @@ WeightedTuneResult weighted_tune(int r, const WeightedTuneOptions& opt) {
   // The sampled C of the order-i chain (gains l, weights a: both of size i), −inf when unresolved.
   auto measure = [&](const Vec& l, const Vec& a, const LevelSetOptions& lo, DecayReport* rep = nullptr) {
     throw_if_interrupted();
-    const int i = static_cast<int>(l.size());
-    const auto law = make_law(opt.kind, i, opt.kappa, opt.c, l);
-    const StageWeightedLyapunov V(*law, a);
-    DecayReport d = check_decay({*law, V, law->weights(), law->decay_exponent()}, lo);
-    res.samples += d.evaluations;
-    ++res.checks;
-    const double C = std::isfinite(d.C) && d.resolved ? d.C : -kInf;
-    if (rep) *rep = std::move(d);
-    return C;
+    const auto law = make_law(opt.kind, static_cast<int>(l.size()), opt.kappa, opt.c, l);
+    return sampled_C(*law, a, lo, res.samples, res.checks, rep);
   };
   Vec l{opt.l1}, a{1.0};
   double C_prev = kInf;
